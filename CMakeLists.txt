@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because Debian's VTK MPI target needs it.
+project(gransph VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GRANSPH_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
+option(GRANSPH_RENDER "Build the off-screen renderer (VTK + OSMesa) and `gransph render`" ON)
+option(GRANSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(GRANSPH_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(GRANSPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+
+# The revision the build came from, for run.json.
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GRANSPH_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT GRANSPH_GIT_REVISION)
+  set(GRANSPH_GIT_REVISION "unknown")
+endif()
+
+# The renderer first, so the command line can link it; the solver library never does.
+if(GRANSPH_RENDER)
+  add_subdirectory(render)
+endif()
+add_subdirectory(src)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
+add_subdirectory(benchmarks)

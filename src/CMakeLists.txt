@@ -1,0 +1,29 @@
+# The solver library: everything but the command line. It never links rendering.
+add_library(gransph_solver STATIC
+  sph/kernel.cpp
+  sph/neighbours.cpp
+  material/drucker_prager.cpp
+  material/diffusion.cpp
+  particles/particles.cpp
+  case/case.cpp
+  case/geometry.cpp
+  solver/solver.cpp
+  solver/run.cpp
+  diagnostics/diagnostics.cpp
+  io/atomic_file.cpp
+  io/vtu_writer.cpp
+)
+target_include_directories(gransph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gransph_solver
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus fmt::fmt
+  PRIVATE nlohmann_json::nlohmann_json VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_compile_definitions(gransph_solver PRIVATE GRANSPH_GIT_REVISION="${GRANSPH_GIT_REVISION}")
+# SPH loops on Eigen fixed-size types want inlining and no aliasing checks.
+target_compile_options(gransph_solver PRIVATE $<$<CONFIG:Release>:-O3>)
+
+add_executable(gransph cli/main.cpp)
+target_link_libraries(gransph PRIVATE gransph_solver CLI11::CLI11)
+if(TARGET gransph_render)
+  target_link_libraries(gransph PRIVATE gransph_render)
+  target_compile_definitions(gransph PRIVATE GRANSPH_HAVE_RENDER)
+endif()

@@ -1,0 +1,489 @@
+#include "case/case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <variant>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "material/drucker_prager.hpp"
+
+namespace gransph {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+using Field = std::variant<double Case::*, int Case::*, bool Case::*, std::string Case::*>;
+struct Required {};
+struct Computed {
+  const char* rule;  // how the default follows from other keys (documentation)
+};
+using Default = std::variant<Required, Computed, double, int, bool, const char*>;
+
+struct Spec {
+  const char* section;
+  const char* key;
+  Field field;
+  Default def;
+  const char* unit;
+  double min = -inf, max = inf;  // closed range unless the open flags say otherwise
+  bool min_open = false, max_open = false;
+  std::vector<std::string> choices = {};
+  const char* doc = "";
+};
+
+const std::vector<Spec>& schema() {
+  static const std::vector<Spec> s = {
+      // [case]
+      {"case", "name", &Case::name, Computed{"the case file's name without .toml"}, "", -inf, inf, false, false, {},
+       "run name: output folder and file prefix (letters, digits, _ - .)"},
+      {"case", "setup", &Case::setup, "collapse", "", -inf, inf, false, false, {"collapse", "simple_shear"},
+       "collapse: a column released on a bed; simple_shear: a block under a prescribed homogeneous shear"},
+      {"case", "end_time", &Case::end_time, 1.0, "s", 0.0, 1e4, true, false, {}, "simulated time at which the run stops"},
+      {"case", "output_interval", &Case::output_interval, 0.02, "s", 0.0, inf, true, false, {},
+       "simulated time between frames (and diagnostics rows)"},
+      {"case", "stop_at_rest", &Case::stop_at_rest, true, "", -inf, inf, false, false, {},
+       "stop before end_time once the material has come to rest"},
+      {"case", "rest_speed", &Case::rest_speed, 0.005, "m/s", 0.0, inf, false, false, {},
+       "at rest: root-mean-square speed of the material below this"},
+      {"case", "rest_duration", &Case::rest_duration, 0.1, "s", 0.0, inf, false, false, {},
+       "at rest: ... for at least this long (checked at every output)"},
+      // [material]
+      {"material", "density", &Case::density, Required{}, "kg/m^3", 1.0, 1e5, false, false, {}, "initial density ρ₀"},
+      {"material", "youngs_modulus", &Case::youngs_modulus, Required{}, "Pa", 0.0, 1e12, true, false, {}, "Young's modulus E"},
+      {"material", "poisson_ratio", &Case::poisson_ratio, Required{}, "", 0.0, 0.5, false, true, {}, "Poisson's ratio ν"},
+      {"material", "friction_angle", &Case::friction_angle, Required{}, "deg", 0.0, 60.0, true, false, {},
+       "internal friction angle φ"},
+      {"material", "dilatancy_angle", &Case::dilatancy_angle, 0.0, "deg", 0.0, 60.0, false, false, {},
+       "dilatancy angle ψ (≤ φ; 0: no volume change in plastic flow)"},
+      {"material", "cohesion", &Case::cohesion, 0.0, "Pa", 0.0, 1e9, false, false, {}, "cohesion c"},
+      // [column]
+      {"column", "width", &Case::width, Required{}, "m", 0.0, 1e3, true, false, {},
+       "column (or shear block) extent along the bed"},
+      {"column", "height", &Case::height, Required{}, "m", 0.0, 1e3, true, false, {},
+       "column (or shear block) extent normal to the bed"},
+      {"column", "k0", &Case::k0, Computed{"1 - sin(friction_angle)"}, "", 0.0, 2.0, false, false, {},
+       "initial lateral stress ratio K₀ = σ_h/σ_v (σ_zz too)"},
+      // [bed]
+      {"bed", "inclination", &Case::inclination, 0.0, "deg", 0.0, 80.0, false, false, {},
+       "bed angle θ from the horizontal; material runs down the slope"},
+      {"bed", "length", &Case::length, Computed{"required when setup = collapse"}, "m", 0.0, 1e4, true, false, {},
+       "bed length from the back wall; a particle passing its end stops the run"},
+      {"bed", "condition", &Case::condition, "no-slip", "", -inf, inf, false, false,
+       {"no-slip", "free-slip", "friction"}, "bed and wall condition"},
+      {"bed", "friction_angle", &Case::bed_friction_angle, Computed{"material.friction_angle"}, "deg", 0.0, 89.0,
+       false, false, {}, "Coulomb bed friction angle δ (condition = friction)"},
+      {"bed", "wall_height", &Case::wall_height, Computed{"1.2 * column.height"}, "m", 0.0, 1e4, true, false, {},
+       "height of the back wall (and front wall)"},
+      {"bed", "front_wall", &Case::front_wall, false, "", -inf, inf, false, false, {},
+       "close the column's front with a wall too (a box: the column at rest)"},
+      // [numerics]
+      {"numerics", "particle_spacing", &Case::particle_spacing, Required{}, "m", 0.0, inf, true, false, {},
+       "initial particle spacing Δx"},
+      {"numerics", "smoothing_ratio", &Case::smoothing_ratio, 1.2, "", 1.0, 2.0, false, false, {}, "h / Δx"},
+      {"numerics", "kernel", &Case::kernel, "cubic_spline", "", -inf, inf, false, false,
+       {"cubic_spline", "wendland_c2"}, "smoothing kernel (support 2h)"},
+      {"numerics", "diffusion", &Case::diffusion, "dp", "", -inf, inf, false, false,
+       {"dp", "mc", "eta0", "none", "artificial_viscosity"},
+       "stabilisation: dp (Drucker–Prager η, I&G), mc (Mohr–Coulomb η), eta0 (μ_eΔt), none, or Monaghan artificial viscosity"},
+      {"numerics", "eta_max", &Case::eta_max, Computed{"G * C_cfl * h / c_p (Hooke's own diffusion μ_eΔt)"}, "Pa s",
+       0.0, inf, false, false, {}, "upper clip of η (dp, mc)"},
+      {"numerics", "eta_min", &Case::eta_min, Computed{"1e-3 * eta_max"}, "Pa s", 0.0, inf, false, false, {},
+       "lower clip of η (dp, mc)"},
+      {"numerics", "cfl", &Case::cfl, 0.2, "", 0.0, 1.0, true, false, {}, "C_cfl in Δt ≤ C_cfl h/(c_p + |u|max)"},
+      {"numerics", "cfl_viscous", &Case::cfl_viscous, 0.125, "", 0.0, 1.0, true, false, {},
+       "C_visc in Δt ≤ C_visc ρ h²/η_max"},
+      {"numerics", "cfl_force", &Case::cfl_force, 0.25, "", 0.0, 1.0, true, false, {}, "C_f in Δt ≤ C_f √(h/|a|max)"},
+      {"numerics", "gravity", &Case::gravity, 9.81, "m/s^2", 0.0, 100.0, false, false, {},
+       "gravitational acceleration (vertical in the world frame)"},
+      {"numerics", "av_alpha", &Case::av_alpha, 0.1, "", 0.0, 10.0, false, false, {},
+       "Monaghan α (diffusion = artificial_viscosity)"},
+      {"numerics", "av_beta", &Case::av_beta, 0.0, "", 0.0, 10.0, false, false, {},
+       "Monaghan β (diffusion = artificial_viscosity)"},
+      {"numerics", "reorder_interval", &Case::reorder_interval, 100, "steps", 0.0, 1e9, false, false, {},
+       "re-sort material particles by cell every this many steps (0: never)"},
+      // [shear]
+      {"shear", "rate", &Case::shear_rate, 1.0, "1/s", 0.0, 1e6, true, false, {}, "shear rate γ̇ (setup = simple_shear)"},
+      {"shear", "pressure", &Case::shear_pressure, 1e4, "Pa", 0.0, 1e12, false, false, {},
+       "initial vertical confining stress p₀ = −σ_yy (setup = simple_shear)"},
+      {"shear", "k0", &Case::shear_k0, 1.0, "", 0.0, 2.0, false, false, {},
+       "initial σ_xx/σ_yy = σ_zz/σ_yy (1: isotropic confinement)"},
+  };
+  return s;
+}
+
+std::string type_name(const Field& f) {
+  switch (f.index()) {
+    case 0: return "number";
+    case 1: return "integer";
+    case 2: return "boolean";
+    default: return "string";
+  }
+}
+
+std::string node_type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    default: return "a date/time";
+  }
+}
+
+std::string fmt_number(double v) {
+  if (v == inf) return "inf";
+  if (v == -inf) return "-inf";
+  return fmt::format("{:g}", v);
+}
+
+std::string allowed_text(const Spec& s) {
+  if (!s.choices.empty()) {
+    std::string out;
+    for (const auto& c : s.choices) out += (out.empty() ? "" : ", ") + ("\"" + c + "\"");
+    return "one of " + out;
+  }
+  if (s.field.index() == 2) return "true or false";
+  if (s.field.index() == 3) return "a string";
+  if (s.min == -inf && s.max == inf) return "any " + type_name(s.field);
+  std::string lo = s.min == -inf ? "" : fmt_number(s.min) + (s.min_open ? " < " : " <= ");
+  std::string hi = s.max == inf ? "" : (s.max_open ? " < " : " <= ") + fmt_number(s.max);
+  return lo + "value" + hi + (s.unit[0] ? std::string(" [") + s.unit + "]" : "");
+}
+
+std::string default_text(const Default& d) {
+  return std::visit(
+      [](auto&& v) -> std::string {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, Required>) return "required";
+        else if constexpr (std::is_same_v<T, Computed>) return std::string("computed: ") + v.rule;
+        else if constexpr (std::is_same_v<T, double>) return fmt_number(v);
+        else if constexpr (std::is_same_v<T, int>) return std::to_string(v);
+        else if constexpr (std::is_same_v<T, bool>) return v ? "true" : "false";
+        else return std::string("\"") + v + "\"";
+      },
+      d);
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string suggestion(const std::string& word, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_d = 3;
+  for (const auto& k : known) {
+    const std::size_t d = edit_distance(word, k);
+    if (d < best_d) best_d = d, best = k;
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+std::vector<std::string> sections() {
+  std::vector<std::string> out;
+  for (const auto& s : schema())
+    if (std::find(out.begin(), out.end(), s.section) == out.end()) out.push_back(s.section);
+  return out;
+}
+
+std::vector<std::string> keys_of(const std::string& section) {
+  std::vector<std::string> out;
+  for (const auto& s : schema())
+    if (section == s.section) out.push_back(s.key);
+  return out;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+  return out;
+}
+
+// Parses a --set value as a TOML value; a bare word that is not TOML is taken as a string.
+toml::table override_value(const std::string& value) {
+  try {
+    return toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    toml::table t;
+    t.insert("v", value);
+    return t;
+  }
+}
+
+class Loader {
+ public:
+  Loader(std::string source, const Overrides& overrides) : source_(std::move(source)) {
+    for (const auto& [k, v] : overrides) origin_[k] = "--set " + k + "=" + v;
+  }
+
+  [[noreturn]] void fail(const std::string& section, const std::string& key, const std::string& what) const {
+    const std::string full = key.empty() ? section : section + "." + key;
+    auto it = origin_.find(full);
+    std::string where = source_ + (it != origin_.end() ? " (" + it->second + ")" : "");
+    throw CaseError(where, key.empty() ? "[" + section + "]" : "[" + section + "] " + key, what);
+  }
+
+  Case load(toml::table raw, const Overrides& overrides) {
+    for (const auto& [key, value] : overrides) {
+      const auto dot = key.find('.');
+      const std::string sec = key.substr(0, dot), k = key.substr(dot + 1);
+      toml::table parsed = override_value(value);
+      if (!raw.contains(sec)) raw.insert(sec, toml::table{});
+      if (auto* t = raw[sec].as_table()) t->insert_or_assign(k, *parsed.get("v"));
+      else fail(sec, "", "is not a table");
+    }
+    check_unknown(raw);
+    Case c{};
+    c.file = source_;
+    std::vector<const Spec*> computed;
+    for (const auto& spec : schema()) {
+      const toml::node* node = raw[spec.section][spec.key].node();
+      if (node) {
+        assign(c, spec, *node);
+      } else if (std::holds_alternative<Required>(spec.def)) {
+        fail(spec.section, spec.key, "missing; required, " + allowed_text(spec) + (spec.doc[0] ? " — " + std::string(spec.doc) : ""));
+      } else if (std::holds_alternative<Computed>(spec.def)) {
+        computed.push_back(&spec);
+      } else {
+        assign_default(c, spec);
+      }
+    }
+    for (const Spec* spec : computed) compute_default(c, *spec);
+    check_consistency(c);
+    fill_resolved(c);
+    return c;
+  }
+
+ private:
+  void check_unknown(const toml::table& raw) const {
+    const auto known_sections = sections();
+    for (const auto& [sec_key, sec_node] : raw) {
+      const std::string sec(sec_key.str());
+      if (std::find(known_sections.begin(), known_sections.end(), sec) == known_sections.end())
+        fail(sec, "", "unknown section" + suggestion(sec, known_sections) + "; sections: " + join(known_sections));
+      const toml::table* t = sec_node.as_table();
+      if (!t) fail(sec, "", "must be a table ([" + sec + "]), got " + node_type_name(sec_node));
+      const auto known = keys_of(sec);
+      for (const auto& [k, v] : *t) {
+        const std::string key(k.str());
+        if (std::find(known.begin(), known.end(), key) == known.end())
+          fail(sec, key, "unknown key" + suggestion(key, known) + "; keys of [" + sec + "]: " + join(known));
+      }
+    }
+  }
+
+  void check_range(const Spec& s, double v) const {
+    const bool low = s.min_open ? v <= s.min : v < s.min;
+    const bool high = s.max_open ? v >= s.max : v > s.max;
+    if (!std::isfinite(v) || low || high)
+      fail(s.section, s.key, fmt::format("{} is out of range; allowed: {}", fmt_number(v), allowed_text(s)));
+  }
+
+  void assign(Case& c, const Spec& s, const toml::node& n) const {
+    const std::string want = "expected " + type_name(s.field) + (s.unit[0] ? std::string(" [") + s.unit + "]" : "") +
+                             ", got " + node_type_name(n) + "; allowed: " + allowed_text(s);
+    std::visit(
+        [&](auto member) {
+          using T = std::remove_reference_t<decltype(c.*member)>;
+          if constexpr (std::is_same_v<T, double>) {
+            std::optional<double> v;
+            if (n.is_floating_point()) v = n.as_floating_point()->get();
+            else if (n.is_integer()) v = static_cast<double>(n.as_integer()->get());
+            if (!v) fail(s.section, s.key, want);
+            check_range(s, *v);
+            c.*member = *v;
+          } else if constexpr (std::is_same_v<T, int>) {
+            if (!n.is_integer()) fail(s.section, s.key, want);
+            const auto v = n.as_integer()->get();
+            check_range(s, static_cast<double>(v));
+            c.*member = static_cast<int>(v);
+          } else if constexpr (std::is_same_v<T, bool>) {
+            if (!n.is_boolean()) fail(s.section, s.key, want);
+            c.*member = n.as_boolean()->get();
+          } else {
+            if (!n.is_string()) fail(s.section, s.key, want);
+            const std::string v = n.as_string()->get();
+            if (!s.choices.empty() && std::find(s.choices.begin(), s.choices.end(), v) == s.choices.end())
+              fail(s.section, s.key, "\"" + v + "\" is not allowed" + suggestion(v, s.choices) + "; allowed: " + allowed_text(s));
+            c.*member = v;
+          }
+        },
+        s.field);
+  }
+
+  void assign_default(Case& c, const Spec& s) const {
+    std::visit(
+        [&](auto member) {
+          using T = std::remove_reference_t<decltype(c.*member)>;
+          if constexpr (std::is_same_v<T, double>) c.*member = std::get<double>(s.def);
+          else if constexpr (std::is_same_v<T, int>) c.*member = std::get<int>(s.def);
+          else if constexpr (std::is_same_v<T, bool>) c.*member = std::get<bool>(s.def);
+          else c.*member = std::get<const char*>(s.def);
+        },
+        s.field);
+  }
+
+  void compute_default(Case& c, const Spec& s) const {
+    const std::string key = std::string(s.section) + "." + s.key;
+    if (key == "case.name") {
+      c.name = std::filesystem::path(source_).stem().string();
+      if (c.name.empty()) c.name = "case";
+    } else if (key == "column.k0") {
+      c.k0 = 1.0 - std::sin(c.friction_angle * M_PI / 180.0);
+    } else if (key == "bed.length") {
+      if (c.setup == "collapse") fail(s.section, s.key, "missing; required when setup = \"collapse\", " + allowed_text(s));
+      c.length = c.width;
+    } else if (key == "bed.friction_angle") {
+      c.bed_friction_angle = c.friction_angle;
+    } else if (key == "bed.wall_height") {
+      c.wall_height = 1.2 * c.height;
+    } else if (key == "numerics.eta_max") {
+      const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle,
+                                                    c.dilatancy_angle, c.cohesion);
+      const double c_p = std::sqrt((m.K + 4.0 / 3.0 * m.G) / c.density);
+      c.eta_max = m.G * c.cfl * c.smoothing_length() / c_p;  // μ_e Δt_cfl
+    } else if (key == "numerics.eta_min") {
+      // eta_max is computed before eta_min when both are defaults (schema order)
+      c.eta_min = 1e-3 * c.eta_max;
+    }
+  }
+
+  void check_consistency(Case& c) const {
+    if (c.output_interval > c.end_time)
+      fail("case", "output_interval", fmt::format("{} s is longer than case.end_time = {} s; allowed: 0 < value <= end_time",
+                                                  c.output_interval, c.end_time));
+    for (char ch : c.name)
+      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
+        fail("case", "name", "\"" + c.name + "\" has a character other than letters, digits, _ - .");
+    if (c.name.empty()) fail("case", "name", "is empty; allowed: letters, digits, _ - .");
+    if (c.dilatancy_angle > c.friction_angle)
+      fail("material", "dilatancy_angle", fmt::format("{} deg exceeds friction_angle = {} deg; allowed: 0 <= ψ <= φ",
+                                                      c.dilatancy_angle, c.friction_angle));
+    const double dx = c.particle_spacing;
+    const double min_extent = std::min(c.width, c.height);
+    if (dx > min_extent / 4.0)
+      fail("numerics", "particle_spacing", fmt::format("{} m leaves fewer than 4 particles across the column "
+                                                       "({} m); allowed: value <= {} m", dx, min_extent, min_extent / 4.0));
+    const double cells = (c.length + 2 * c.wall_height) * c.wall_height / (dx * dx);
+    if (cells > 5e7)
+      fail("numerics", "particle_spacing", fmt::format("{} m would need about {:.2g} particles; allowed: at most 5e7", dx, cells));
+    auto near_integer = [](double v) { return std::abs(v - std::round(v)) < 1e-6 * std::max(1.0, v); };
+    if (!near_integer(c.width / dx) || !near_integer(c.height / dx))
+      fail("numerics", "particle_spacing", fmt::format("{} m does not divide column.width = {} m and column.height = {} m "
+                                                       "into whole particles", dx, c.width, c.height));
+    if (c.setup == "collapse") {
+      if (c.length < c.width)
+        fail("bed", "length", fmt::format("{} m is shorter than column.width = {} m; allowed: value >= column.width", c.length, c.width));
+      if (c.wall_height < c.height)
+        fail("bed", "wall_height", fmt::format("{} m is lower than column.height = {} m; allowed: value >= column.height", c.wall_height, c.height));
+    }
+    if (c.eta_min > c.eta_max)
+      fail("numerics", "eta_min", fmt::format("{} Pa s exceeds eta_max = {} Pa s; allowed: 0 <= eta_min <= eta_max", c.eta_min, c.eta_max));
+    // The initial stress must lie inside the Drucker–Prager cone (c = 0: K₀ between the active and
+    // passive bounds of the cone), otherwise the first step would silently return-map it.
+    const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle,
+                                                  c.dilatancy_angle, c.cohesion);
+    const double k0 = c.setup == "collapse" ? c.k0 : c.shear_k0;
+    const double pv = c.setup == "collapse" ? c.density * c.gravity * c.height : c.shear_pressure;
+    Tensor3 s0 = Tensor3::Zero();
+    s0(0, 0) = s0(2, 2) = -k0 * pv;
+    s0(1, 1) = -pv;
+    if (pv > 0 && yield_function(m, s0) > 1e-9 * pv)
+      fail(c.setup == "collapse" ? "column" : "shear", "k0",
+           fmt::format("{} puts the initial stress outside the Drucker–Prager cone for friction_angle = {} deg; "
+                       "allowed: a K₀ closer to 1", k0, c.friction_angle));
+  }
+
+  void fill_resolved(Case& c) const {
+    for (const auto& s : schema()) {
+      if (!c.resolved.contains(s.section)) c.resolved.insert(s.section, toml::table{});
+      toml::table& t = *c.resolved[s.section].as_table();
+      std::visit([&](auto member) { t.insert_or_assign(s.key, c.*member); }, s.field);
+    }
+  }
+
+  std::string source_;
+  std::map<std::string, std::string> origin_;
+};
+
+}  // namespace
+
+std::pair<std::string, std::string> parse_override(const std::string& arg) {
+  const auto eq = arg.find('=');
+  const auto dot = arg.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
+    throw Error("--set " + arg + ": expected section.key=value, e.g. --set numerics.particle_spacing=0.004");
+  return {arg.substr(0, eq), arg.substr(eq + 1)};
+}
+
+Case load_case_from_string(const std::string& text, const std::string& source_name, const Overrides& overrides) {
+  toml::table raw;
+  try {
+    raw = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    throw CaseError(source_name, "", fmt::format("line {}, column {}: not valid TOML: {}", where.line, where.column,
+                                                 std::string(e.description())));
+  }
+  return Loader(source_name, overrides).load(std::move(raw), overrides);
+}
+
+Case load_case(const std::string& path, const Overrides& overrides) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw CaseError(path, "", "cannot read the case file: no such file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CaseError(path, "", "cannot read the case file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_case_from_string(ss.str(), path, overrides);
+}
+
+std::string to_toml(const Case& c) {
+  std::stringstream ss;
+  ss << "# resolved case (every key, defaults filled in) from " << c.file << "\n";
+  for (const auto& sec : sections()) {
+    ss << "\n[" << sec << "]\n";
+    for (const auto& spec : schema()) {
+      if (sec != spec.section) continue;
+      const toml::node* n = c.resolved[sec][spec.key].node();
+      std::stringstream v;
+      if (n->is_floating_point()) v << fmt::format("{:.10g}", n->as_floating_point()->get());
+      else v << toml::toml_formatter{*n};
+      const std::string val = v.str();
+      // Keep floats visibly floats in TOML.
+      std::string out = val;
+      if (n->is_floating_point() && out.find_first_of(".eEn") == std::string::npos) out += ".0";
+      ss << spec.key << " = " << out << "\n";
+    }
+  }
+  return ss.str();
+}
+
+std::vector<KeyDoc> schema_documentation() {
+  std::vector<KeyDoc> out;
+  for (const auto& s : schema())
+    out.push_back({s.section, s.key, type_name(s.field), s.unit, default_text(s.def), allowed_text(s), s.doc});
+  return out;
+}
+
+}  // namespace gransph

@@ -1,0 +1,62 @@
+#pragma once
+// A case: the physics and numerics of one run, loaded from TOML, validated against the schema in
+// case/schema.cpp (every key: type, unit, default, allowed range), with `--set` overrides.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <toml++/toml.h>
+
+namespace gransph {
+
+struct Case {
+  std::string file;      // where it came from
+  toml::table resolved;  // every key with its value or default, as run
+
+  // [case]
+  std::string name, setup;  // setup: "collapse" | "simple_shear"
+  double end_time, output_interval;
+  bool stop_at_rest;
+  double rest_speed, rest_duration;
+  // [material]
+  double density, youngs_modulus, poisson_ratio, friction_angle, dilatancy_angle, cohesion;
+  // [column]
+  double width, height, k0;
+  // [bed]
+  double inclination, length, bed_friction_angle, wall_height;
+  std::string condition;  // "no-slip" | "free-slip" | "friction"
+  bool front_wall;
+  // [numerics]
+  double particle_spacing, smoothing_ratio;
+  std::string kernel, diffusion;
+  double eta_min, eta_max;
+  double cfl, cfl_viscous, cfl_force, gravity;
+  double av_alpha, av_beta;
+  int reorder_interval;
+  // [shear]
+  double shear_rate, shear_pressure, shear_k0;
+
+  // derived
+  double smoothing_length() const { return smoothing_ratio * particle_spacing; }
+};
+
+using Overrides = std::vector<std::pair<std::string, std::string>>;  // "section.key", "value"
+
+// Parses "section.key=value" as given on the command line (error names the argument).
+std::pair<std::string, std::string> parse_override(const std::string& arg);
+
+// Load, apply overrides, validate, fill defaults. Throws CaseError naming file and key.
+Case load_case(const std::string& path, const Overrides& overrides = {});
+Case load_case_from_string(const std::string& text, const std::string& source_name,
+                           const Overrides& overrides = {});
+
+// The resolved case as TOML text (what `gransph check` prints).
+std::string to_toml(const Case& c);
+
+// Documentation of every key, one line each: "section.key  type  unit  default  range  text".
+struct KeyDoc {
+  std::string section, key, type, unit, default_value, allowed, doc;
+};
+std::vector<KeyDoc> schema_documentation();
+
+}  // namespace gransph

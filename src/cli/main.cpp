@@ -1,0 +1,107 @@
+// gransph: run, check and render granular-flow cases.
+#include <cstdio>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "case/case.hpp"
+#include "core/error.hpp"
+#include "solver/run.hpp"
+
+#ifdef GRANSPH_HAVE_RENDER
+#include "gransph/render/render.hpp"
+#endif
+
+namespace {
+
+gransph::Overrides parse_overrides(const std::vector<std::string>& sets) {
+  gransph::Overrides out;
+  for (const auto& s : sets) out.push_back(gransph::parse_override(s));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gransph: SPH simulation of granular flows (Ikari & Gotoh 2016 elastic–plastic model)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("gransph ") + gransph::git_revision());
+
+  std::string case_file;
+  std::vector<std::string> sets;
+  gransph::RunOptions run_opts;
+  std::string out_dir;
+#ifdef GRANSPH_HAVE_RENDER
+  bool render_after = false;
+#endif
+
+  auto* run = app.add_subcommand("run", "run a case: VTU frames, pvd, diagnostics, deposit profile, run.json");
+  run->add_option("CASE", case_file, "case file (TOML)")->required();
+  run->add_option("--out", out_dir, "output folder (default: output/<case name>)");
+  run->add_option("--threads", run_opts.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  run->add_option("--set", sets, "override a case key: section.key=value (repeatable)");
+  run->add_flag("--quiet", run_opts.quiet, "no progress line");
+  run->add_flag("--overwrite", run_opts.overwrite, "replace the output of an earlier run in the output folder");
+#ifdef GRANSPH_HAVE_RENDER
+  run->add_flag("--render", render_after, "render the PNG sequences (plastic strain and speed) after the run");
+#endif
+
+  auto* check = app.add_subcommand("check", "validate a case and print it resolved (every key and default)");
+  check->add_option("CASE", case_file, "case file (TOML)")->required();
+  check->add_option("--set", sets, "override a case key: section.key=value (repeatable)");
+
+  auto* schema = app.add_subcommand("schema", "print every case-file key: type, unit, default, allowed values");
+
+#ifdef GRANSPH_HAVE_RENDER
+  gransph::render::Options render_opts;
+  auto* render = app.add_subcommand("render", "render a run's frames to PNG sequences (off-screen, no X server)");
+  gransph::render::add_options(*render, render_opts);
+#endif
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (*schema) {
+      for (const auto& k : gransph::schema_documentation())
+        std::cout << fmt::format("{}.{}  ({}{})  default: {}  allowed: {}\n    {}\n", k.section, k.key, k.type,
+                                 k.unit.empty() ? "" : ", " + k.unit, k.default_value, k.allowed, k.doc);
+      return 0;
+    }
+    if (*check) {
+      const gransph::Case c = gransph::load_case(case_file, parse_overrides(sets));
+      std::cout << gransph::to_toml(c);
+      return 0;
+    }
+    if (*run) {
+      const gransph::Case c = gransph::load_case(case_file, parse_overrides(sets));
+      run_opts.out_dir = out_dir;
+      for (int i = 0; i < argc; ++i) run_opts.command_line += (i ? " " : "") + std::string(argv[i]);
+      const gransph::RunResult r = gransph::run_case(c, run_opts);
+      if (!run_opts.quiet)
+        std::cerr << fmt::format("{}: {} ({}), {} frames, {} steps, {:.1f} s wall, {:.3g} particle-steps/s -> {}\n",
+                                 c.name, r.status, r.stop_reason, r.frames, r.steps, r.wall_seconds,
+                                 r.particle_steps_per_second, r.out_dir.string());
+#ifdef GRANSPH_HAVE_RENDER
+      if (render_after) {
+        gransph::render::Options ro;
+        ro.out_dir = r.out_dir.string();
+        ro.quiet = run_opts.quiet;
+        ro.mp4 = true;
+        return gransph::render::run(ro);
+      }
+#endif
+      return 0;
+    }
+#ifdef GRANSPH_HAVE_RENDER
+    if (*render) return gransph::render::run(render_opts);
+#endif
+  } catch (const gransph::SimulationError& e) {
+    std::cerr << "gransph: simulation failed: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "gransph: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

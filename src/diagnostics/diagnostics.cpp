@@ -1,0 +1,81 @@
+#include "diagnostics/diagnostics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "material/drucker_prager.hpp"
+
+namespace gransph {
+
+namespace {
+// x of the last particle of the bulk (see front_position).
+double bulk_end(const Particles& p, double gap) {
+  std::vector<double> xs(p.n_material);
+  for (std::size_t a = 0; a < p.n_material; ++a) xs[a] = p.x[a].x();
+  std::sort(xs.begin(), xs.end());
+  if (xs.empty()) return 0.0;
+  double end = xs.front();
+  for (std::size_t k = 1; k < xs.size(); ++k) {
+    if (xs[k] - xs[k - 1] > gap) break;
+    end = xs[k];
+  }
+  return end;
+}
+}  // namespace
+
+double front_position(const Particles& p, double dx, double gap) { return bulk_end(p, gap) + 0.5 * dx; }
+
+FrameDiagnostics measure(const Particles& p, double time, double dx, double gap, double initial_front) {
+  FrameDiagnostics d;
+  d.time = time;
+  const double end = bulk_end(p, gap);
+  d.front_position = end + 0.5 * dx;
+  d.runout = d.front_position - initial_front;
+  double mass = 0.0, ke = 0.0, vmax2 = 0.0, hmax = 0.0;
+  // Sequential sums: the same digits for any thread count.
+  for (std::size_t a = 0; a < p.n_material; ++a) {
+    const double v2 = p.u[a].squaredNorm();
+    ke += 0.5 * p.mass[a] * v2;
+    mass += p.mass[a];
+    vmax2 = std::max(vmax2, v2);
+    if (p.x[a].x() <= end) hmax = std::max(hmax, p.x[a].y() + 0.5 * dx);
+  }
+  d.kinetic_energy = ke;
+  d.max_speed = std::sqrt(vmax2);
+  d.max_height = hmax;
+  d.rms_speed = mass > 0 ? std::sqrt(2.0 * ke / mass) : 0.0;
+  return d;
+}
+
+std::vector<ProfilePoint> deposit_profile(const Particles& p, double dx, double gap) {
+  const double end = bulk_end(p, gap);
+  const auto bins = static_cast<std::size_t>(std::max(0.0, std::floor((end + 0.5 * dx) / dx)) + 1);
+  std::vector<ProfilePoint> out(bins);
+  for (std::size_t k = 0; k < bins; ++k) out[k] = {(static_cast<double>(k) + 0.5) * dx, 0.0};
+  for (std::size_t a = 0; a < p.n_material; ++a) {
+    const Vec& x = p.x[a];
+    if (x.x() > end || x.x() < 0.0) continue;
+    const auto k = std::min(bins - 1, static_cast<std::size_t>(x.x() / dx));
+    out[k].height = std::max(out[k].height, x.y() + 0.5 * dx);
+  }
+  return out;
+}
+
+ShearDiagnostics measure_shear(const Particles& p, double shear_strain) {
+  ShearDiagnostics d{shear_strain, 0, 0, 0, 0, 0, 0, 0};
+  const double n = static_cast<double>(p.n_material);
+  for (std::size_t a = 0; a < p.n_material; ++a) {
+    const Tensor3& s = p.sigma[a];
+    d.shear_stress += s(0, 1) / n;
+    d.sigma_xx += s(0, 0) / n;
+    d.sigma_yy += s(1, 1) / n;
+    d.sigma_zz += s(2, 2) / n;
+    const Invariants v = invariants(s);
+    d.I1 += v.I1 / n;
+    d.sqrt_J2 += std::sqrt(v.J2) / n;
+    d.plastic_strain += p.plastic_strain[a] / n;
+  }
+  return d;
+}
+
+}  // namespace gransph

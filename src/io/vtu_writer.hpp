@@ -1,0 +1,31 @@
+#pragma once
+// One output frame as a VTK XML unstructured grid of vertices (binary appended, zlib), in the
+// world frame, through VTK's own writer; and the ParaView collection (.pvd) that lists the frames.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "particles/particles.hpp"
+
+namespace gransph {
+
+struct FrameInfo {
+  double time;
+  double particle_spacing;
+  double inclination_deg;  // the bed frame is rotated by −θ into the world frame
+};
+
+void write_vtu(const std::filesystem::path& path, const Particles& p, const FrameInfo& info);
+
+class PvdFile {
+ public:
+  explicit PvdFile(std::filesystem::path path) : path_(std::move(path)) {}
+  // Adds a frame (file relative to the pvd's folder) and rewrites the pvd atomically.
+  void add(double time, const std::string& relative_file);
+
+ private:
+  std::filesystem::path path_;
+  std::vector<std::pair<double, std::string>> frames_;
+};
+
+}  // namespace gransph

@@ -1,0 +1,53 @@
+#include "material/diffusion.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace gransph {
+
+Diffusion parse_diffusion(const std::string& name) {
+  if (name == "dp") return Diffusion::dp;
+  if (name == "mc") return Diffusion::mc;
+  if (name == "eta0") return Diffusion::eta0;
+  if (name == "none") return Diffusion::none;
+  if (name == "artificial_viscosity") return Diffusion::artificial_viscosity;
+  throw Error("unknown diffusion model '" + name + "'");
+}
+
+std::string to_string(Diffusion d) {
+  switch (d) {
+    case Diffusion::dp: return "dp";
+    case Diffusion::mc: return "mc";
+    case Diffusion::eta0: return "eta0";
+    case Diffusion::none: return "none";
+    case Diffusion::artificial_viscosity: return "artificial_viscosity";
+  }
+  return "?";
+}
+
+double diffusion_coefficient(const DiffusionParameters& p, const DruckerPrager& m,
+                             const Tensor3& sigma, const Tensor3& strain_rate, double eta0) {
+  switch (p.model) {
+    case Diffusion::none:
+    case Diffusion::artificial_viscosity: return 0.0;
+    case Diffusion::eta0: return eta0;
+    case Diffusion::dp:
+    case Diffusion::mc: break;
+  }
+  const double rate = strain_rate_norm(strain_rate);  // |ε̇| = √(½ ε̇:ε̇)
+  double yield_stress;
+  if (p.model == Diffusion::dp) {
+    const double p_I = std::max(-sigma.trace(), 0.0);  // p_I = −I₁ (compression)
+    yield_stress = m.kappa + m.alpha_phi * p_I;           // (I&G 15), with cohesion
+  } else {
+    // Savage's Mohr–Coulomb form (I&G 16) with the in-plane mean stress
+    const double p_2d = std::max(-0.5 * (sigma(0, 0) + sigma(1, 1)), 0.0);
+    yield_stress = p_2d * m.sin_phi;
+  }
+  if (!(rate > 0.0)) return p.eta_max;
+  return std::clamp(yield_stress / (2.0 * rate), p.eta_min, p.eta_max);
+}
+
+}  // namespace gransph

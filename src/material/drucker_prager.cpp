@@ -1,0 +1,101 @@
+#include "material/drucker_prager.hpp"
+
+#include <cmath>
+
+namespace gransph {
+
+namespace {
+constexpr double deg = M_PI / 180.0;
+}
+
+double alpha_of_angle(double angle_deg) {
+  const double t = std::tan(angle_deg * deg);
+  return t / std::sqrt(9.0 + 12.0 * t * t);
+}
+
+DruckerPrager DruckerPrager::from_parameters(double E, double nu, double friction_deg,
+                                             double dilatancy_deg, double cohesion) {
+  DruckerPrager m{};
+  m.youngs_modulus = E;
+  m.poisson_ratio = nu;
+  m.lambda_e = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+  m.G = E / (2.0 * (1.0 + nu));
+  m.K = m.lambda_e + 2.0 / 3.0 * m.G;
+  m.alpha_phi = alpha_of_angle(friction_deg);
+  m.alpha_psi = alpha_of_angle(dilatancy_deg);
+  const double t = std::tan(friction_deg * deg);
+  m.kappa = 3.0 * cohesion / std::sqrt(9.0 + 12.0 * t * t);
+  m.sin_phi = std::sin(friction_deg * deg);
+  return m;
+}
+
+Invariants invariants(const Tensor3& sigma) {
+  Invariants v;
+  v.I1 = sigma.trace();
+  v.s = sigma - (v.I1 / 3.0) * Tensor3::Identity();
+  v.J2 = 0.5 * v.s.squaredNorm();
+  return v;
+}
+
+double yield_function(const DruckerPrager& m, const Tensor3& sigma) {
+  const Invariants v = invariants(sigma);
+  return std::sqrt(v.J2) + m.alpha_phi * v.I1 - m.kappa;
+}
+
+double plastic_multiplier(const DruckerPrager& m, const Tensor3& sigma, const Tensor3& strain_rate) {
+  const Invariants v = invariants(sigma);
+  const double sqrtJ2 = std::sqrt(v.J2);
+  const double scale = m.kappa - m.alpha_phi * v.I1;  // √J₂ on the cone
+  if (sqrtJ2 <= 1e-12 * std::abs(scale) || scale <= 0.0) return 0.0;
+  const double f = sqrtJ2 + m.alpha_phi * v.I1 - m.kappa;
+  if (f < -1e-9 * scale) return 0.0;  // inside the cone: elastic
+  const double numerator =
+      3.0 * m.K * m.alpha_phi * strain_rate.trace() + (m.G / sqrtJ2) * (v.s.cwiseProduct(strain_rate)).sum();
+  const double denominator = 9.0 * m.K * m.alpha_phi * m.alpha_psi + m.G;
+  const double lambda_dot = numerator / denominator;  // (I&G 9)
+  return lambda_dot > 0.0 ? lambda_dot : 0.0;        // unloading is elastic
+}
+
+double tension_crack(const DruckerPrager& m, Tensor3& sigma) {
+  // Apex of the cone at I₁ = κ/α_φ: shift the normal stresses back to it (shear unchanged).
+  const double I1 = sigma.trace();
+  if (m.alpha_phi > 0.0 && -m.alpha_phi * I1 + m.kappa < 0.0) {
+    const double shift = (I1 - m.kappa / m.alpha_phi) / 3.0;
+    sigma.diagonal().array() -= shift;
+  }
+  return 0.0;  // purely volumetric: no equivalent (deviatoric) plastic strain
+}
+
+double return_to_yield(const DruckerPrager& m, Tensor3& sigma) {
+  const Invariants v = invariants(sigma);
+  const double sqrtJ2 = std::sqrt(v.J2);
+  const double limit = -m.alpha_phi * v.I1 + m.kappa;
+  if (sqrtJ2 <= limit) return 0.0;
+  const double r = limit > 0.0 ? limit / sqrtJ2 : 0.0;
+  sigma = r * v.s + (v.I1 / 3.0) * Tensor3::Identity();
+  // Deviatoric plastic strain Δe_p = (1 − r) s / (2G); √(⅔ Δe_p:Δe_p) = (1 − r)√J₂ /(√3 G)
+  return (1.0 - r) * sqrtJ2 / (std::sqrt(3.0) * m.G);
+}
+
+StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Tensor3& strain_rate,
+                           const Tensor3& spin, double dt) {
+  const Tensor3 I = Tensor3::Identity();
+  // Elastic trial rate with the Jaumann terms (I&G 3)
+  Tensor3 rate = spin * sigma - sigma * spin + m.lambda_e * strain_rate.trace() * I + 2.0 * m.G * strain_rate;
+  double dplastic = 0.0;
+  const double lambda_dot = plastic_multiplier(m, sigma, strain_rate);
+  if (lambda_dot > 0.0) {
+    const Invariants v = invariants(sigma);
+    const double sqrtJ2 = std::sqrt(v.J2);
+    // λ_e tr(∂g/∂σ) I + 2μ_e ∂g/∂σ = 3K α_ψ I + (G/√J₂) s
+    rate -= lambda_dot * (3.0 * m.K * m.alpha_psi * I + (m.G / sqrtJ2) * v.s);
+    // ė_p = λ̇ s/(2√J₂): √(⅔ ė_p:ė_p) = λ̇/√3
+    dplastic += lambda_dot * dt / std::sqrt(3.0);
+  }
+  StressUpdate out{sigma + dt * rate, dplastic};
+  out.plastic_strain_increment += tension_crack(m, out.sigma);
+  out.plastic_strain_increment += return_to_yield(m, out.sigma);
+  return out;
+}
+
+}  // namespace gransph

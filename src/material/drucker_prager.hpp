@@ -1,0 +1,54 @@
+#pragma once
+// Elastic–perfectly plastic Drucker–Prager material (METHOD.md §1; Bui et al. 2008; I&G 3–11).
+// Pure functions of one particle's state: tension positive, full 3×3 stress (plane strain keeps
+// σ_zz). Nothing here knows about particles or neighbours.
+#include "core/types.hpp"
+
+namespace gransph {
+
+struct DruckerPrager {
+  double youngs_modulus, poisson_ratio;
+  double lambda_e, G, K;      // Lamé constants and bulk modulus (I&G 6)
+  double alpha_phi, alpha_psi;  // yield and potential slopes (I&G 10, 11)
+  double kappa;               // cohesion term 3c/√(9 + 12 tan²φ)
+  double sin_phi;
+
+  static DruckerPrager from_parameters(double E, double nu, double friction_deg,
+                                       double dilatancy_deg, double cohesion);
+};
+
+double alpha_of_angle(double angle_deg);  // tan a / √(9 + 12 tan² a)
+
+struct Invariants {
+  double I1;    // tr σ
+  Tensor3 s;    // deviator
+  double J2;    // ½ s:s
+};
+Invariants invariants(const Tensor3& sigma);
+
+// f = √J₂ + α_φ I₁ − κ  (I&G 10)
+double yield_function(const DruckerPrager& m, const Tensor3& sigma);
+
+struct StressUpdate {
+  Tensor3 sigma;
+  double plastic_strain_increment;  // Δε̄_p = √(⅔ Δe_p:Δe_p), multiplier and corrections
+};
+
+// One explicit step of the Jaumann stress rate with the plastic multiplier (I&G 3, 9), followed by
+// the tension-cracking and return-to-yield-surface corrections of Bui et al. (2008).
+StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Tensor3& strain_rate,
+                           const Tensor3& spin, double dt);
+
+// Plastic multiplier λ̇ (I&G 9): zero when elastic or unloading.
+double plastic_multiplier(const DruckerPrager& m, const Tensor3& sigma, const Tensor3& strain_rate);
+
+// Corrections; each returns the Δε̄_p it implies.
+double tension_crack(const DruckerPrager& m, Tensor3& sigma);
+double return_to_yield(const DruckerPrager& m, Tensor3& sigma);
+
+// |ε̇| = √(½ ε̇:ε̇)
+inline double strain_rate_norm(const Tensor3& strain_rate) {
+  return std::sqrt(0.5 * strain_rate.squaredNorm());
+}
+
+}  // namespace gransph

@@ -1,0 +1,343 @@
+#include "solver/solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "core/error.hpp"
+
+namespace gransph {
+
+namespace {
+constexpr double deg = M_PI / 180.0;
+
+struct Stopwatch {
+  double& sink;
+  double start = omp_get_wtime();
+  ~Stopwatch() { sink += omp_get_wtime() - start; }
+};
+
+BedCondition parse_condition(const std::string& s) {
+  if (s == "free-slip") return BedCondition::free_slip;
+  if (s == "friction") return BedCondition::friction;
+  return BedCondition::no_slip;
+}
+}  // namespace
+
+Solver::Solver(const Case& c)
+    : case_data_(c),
+      material_(DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle,
+                                               c.dilatancy_angle, c.cohesion)),
+      diffusion_{parse_diffusion(c.diffusion), c.eta_min, c.eta_max},
+      kernel_(parse_kernel(c.kernel), c.smoothing_length()),
+      p_(build_particles(c, domain_)),
+      setup_(c.setup == "simple_shear" ? Setup::simple_shear : Setup::collapse),
+      condition_(parse_condition(c.condition)),
+      gravity_(c.gravity * std::sin(c.inclination * deg), -c.gravity * std::cos(c.inclination * deg)),
+      c_p_(std::sqrt((material_.K + 4.0 / 3.0 * material_.G) / c.density)),
+      h_(c.smoothing_length()),
+      dx_(c.particle_spacing),
+      rho0_(c.density),
+      tan_bed_friction_(std::tan(c.bed_friction_angle * deg)) {
+  if (setup_ == Setup::simple_shear) gravity_.setZero();
+  drho_dt_.assign(p_.n_material, 0.0);
+  // Cell order from the start: boundary particles never move, so they stay sorted.
+  build_neighbours();
+  std::vector<std::uint32_t> order;
+  order.reserve(p_.size());
+  for (auto i : nbr_.cell_order()) if (i < p_.n_material) order.push_back(i);
+  for (auto i : nbr_.cell_order()) if (i >= p_.n_material) order.push_back(i);
+  p_.reorder(order);
+  build_neighbours();
+  // The initial state: at rest, η from a zero strain rate (the upper clip), accelerations of σ⁰.
+  for (std::size_t a = 0; a < p_.n_material; ++a)
+    p_.eta[a] = diffusion_coefficient(diffusion_, material_, p_.sigma[a], Tensor3::Zero(), 0.0);
+  if (setup_ == Setup::simple_shear) {
+    prescribe_shear_velocity();
+  } else {
+    boundary_velocity();
+    boundary_stress();
+    accelerations();
+  }
+}
+
+void Solver::build_neighbours() {
+  Stopwatch sw{timers_.neighbours};
+  nbr_.build(p_.x, p_.n_material, kernel_);
+}
+
+double Solver::stable_dt() const {
+  const std::size_t n = p_.n_material;
+  double umax2 = 0.0, amax2 = 0.0, eta_max = 0.0;
+#pragma omp parallel for reduction(max : umax2, amax2, eta_max)
+  for (std::size_t a = 0; a < n; ++a) {
+    umax2 = std::max(umax2, p_.u[a].squaredNorm());
+    amax2 = std::max(amax2, p_.a[a].squaredNorm());
+    eta_max = std::max(eta_max, p_.eta[a]);
+  }
+  const Case& c = case_data_;
+  double dt = c.cfl * h_ / (c_p_ + std::sqrt(umax2));
+  if (eta_max > 0.0) dt = std::min(dt, c.cfl_viscous * rho0_ * h_ * h_ / eta_max);
+  if (amax2 > 0.0) dt = std::min(dt, c.cfl_force * std::sqrt(h_ / std::sqrt(amax2)));
+  return dt;
+}
+
+void Solver::step(double dt) {
+  const std::size_t n = p_.n_material;
+  if (setup_ == Setup::simple_shear) {
+    {
+      Stopwatch sw{timers_.integration};
+#pragma omp parallel for
+      for (std::size_t i = 0; i < p_.size(); ++i) p_.x[i] += dt * p_.u[i];
+    }
+    build_neighbours();
+    prescribe_shear_velocity();
+    stress_update(dt);
+  } else {
+    {
+      Stopwatch sw{timers_.integration};
+      // Kick (half) and drift (METHOD.md §4: kick–drift–kick leapfrog)
+#pragma omp parallel for
+      for (std::size_t a = 0; a < n; ++a) {
+        p_.u[a] += 0.5 * dt * p_.a[a];
+        p_.x[a] += dt * p_.u[a];
+      }
+    }
+    check_domain();
+    const int every = case_data_.reorder_interval;
+    if (every > 0 && steps_ > 0 && steps_ % every == 0) {
+      // Keep material particles in cell order for cache locality (boundary already is).
+      build_neighbours();
+      std::vector<std::uint32_t> order;
+      order.reserve(p_.size());
+      for (auto i : nbr_.cell_order()) if (i < n) order.push_back(i);
+      for (std::size_t i = n; i < p_.size(); ++i) order.push_back(static_cast<std::uint32_t>(i));
+      p_.reorder(order);
+    }
+    build_neighbours();
+    boundary_velocity();
+    stress_update(dt);
+    boundary_stress();
+    accelerations();
+    {
+      Stopwatch sw{timers_.integration};
+#pragma omp parallel for
+      for (std::size_t a = 0; a < n; ++a) p_.u[a] += 0.5 * dt * p_.a[a];
+    }
+  }
+  time_ += dt;
+  last_dt_ = dt;
+  ++steps_;
+}
+
+void Solver::prescribe_shear_velocity() {
+  // u_x = γ̇ y: homogeneous simple shear of the block and its frame.
+  const double rate = case_data_.shear_rate;
+#pragma omp parallel for
+  for (std::size_t i = 0; i < p_.size(); ++i) p_.u[i] = Vec(rate * p_.x[i].y(), 0.0);
+}
+
+void Solver::boundary_velocity() {
+  Stopwatch sw{timers_.boundary};
+  // Dummy velocity from the Shepard-interpolated material velocity ũ (Adami et al. 2012):
+  // no-slip (and friction) u_d = −ũ, free-slip u_d = ũ mirrored in the wall.
+  const std::size_t n = p_.n_material, N = p_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t d = n; d < N; ++d) {
+    Vec sum = Vec::Zero();
+    double wsum = 0.0;
+    for (auto q = nbr_.begin(d); q < nbr_.end(d); ++q) {
+      const auto b = nbr_.j(q);
+      const double w = kernel_.W((p_.x[d] - p_.x[b]).norm());
+      sum += w * p_.u[b];
+      wsum += w;
+    }
+    if (wsum <= 0.0) {
+      p_.u[d].setZero();
+      continue;
+    }
+    const Vec u_tilde = sum / wsum;
+    if (condition_ == BedCondition::free_slip) {
+      const Vec& nrm = p_.normal[d];
+      p_.u[d] = u_tilde - 2.0 * u_tilde.dot(nrm) * nrm;
+    } else {
+      p_.u[d] = -u_tilde;
+    }
+  }
+}
+
+void Solver::stress_update(double dt) {
+  Stopwatch sw{timers_.stress};
+  const std::size_t n = p_.n_material;
+  const double eta0 = material_.G * dt;  // μ_e Δt (I&G 13)
+  // Velocity gradient (∇u)_a = Σ_b V_b (u_b − u_a) ⊗ ∇_a W_ab and Dρ_a/Dt = Σ_b m_b u_ab·∇_a W_ab;
+  // then the stress update of each particle on its own.
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    Mat grad_u = Mat::Zero();
+    double drho = 0.0;
+    const Vec xa = p_.x[a], ua = p_.u[a];
+    for (auto q = nbr_.begin(a); q < nbr_.end(a); ++q) {
+      const auto b = nbr_.j(q);
+      const Vec gradW = nbr_.F(q) * (xa - p_.x[b]);
+      const Vec du = p_.u[b] - ua;
+      grad_u.noalias() += (p_.mass[b] / p_.rho[b]) * du * gradW.transpose();
+      drho -= p_.mass[b] * du.dot(gradW);
+    }
+    drho_dt_[a] = drho;
+    const Tensor3 strain_rate = embed(0.5 * (grad_u + grad_u.transpose()));  // (I&G 4)
+    const Tensor3 spin = embed(0.5 * (grad_u - grad_u.transpose()));         // (I&G 5)
+    const StressUpdate s = update_stress(material_, p_.sigma[a], strain_rate, spin, dt);
+    p_.sigma[a] = s.sigma;
+    p_.plastic_strain[a] += s.plastic_strain_increment;
+    p_.strain_rate_norm[a] = strain_rate_norm(strain_rate);
+    p_.eta[a] = diffusion_coefficient(diffusion_, material_, s.sigma, strain_rate, eta0);
+  }
+  // Density after every particle has read its neighbours' old values (I&G 1).
+  std::size_t bad = n;
+#pragma omp parallel for reduction(min : bad)
+  for (std::size_t a = 0; a < n; ++a) {
+    p_.rho[a] += dt * drho_dt_[a];
+    const double ratio = p_.rho[a] / rho0_;
+    if (!(ratio > 0.5 && ratio < 2.0) || !p_.sigma[a].allFinite()) bad = std::min(bad, a);
+  }
+  if (bad < n) {
+    const bool stress_bad = !p_.sigma[bad].allFinite();
+    throw SimulationError(fmt::format(
+        "at t = {:.6g} s (step {}): particle {} has {} — the run became unstable; likely cause: a time step "
+        "too large for the stiffness (lower numerics.cfl) or a spacing too coarse for the flow",
+        time_ + dt, steps_ + 1, p_.id[bad],
+        stress_bad ? std::string("a non-finite stress")
+                   : fmt::format("density {:.6g} kg/m^3, outside 0.5–2 × the initial {:.6g}", p_.rho[bad], rho0_)));
+  }
+}
+
+void Solver::boundary_stress() {
+  Stopwatch sw{timers_.boundary};
+  // Dummy stress: Shepard-weighted material stress plus the gravity correction of Adami et al.
+  // (2012), σ_d = (Σ σ_b W_db − I (g·Σ ρ_b x_db W_db)) / Σ W_db; mirrored in the wall for free-slip
+  // so the wall carries no shear traction.
+  const std::size_t n = p_.n_material, N = p_.size();
+  const Vec g = gravity_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t d = n; d < N; ++d) {
+    Tensor3 sum = Tensor3::Zero();
+    double wsum = 0.0, head = 0.0;
+    for (auto q = nbr_.begin(d); q < nbr_.end(d); ++q) {
+      const auto b = nbr_.j(q);
+      const Vec x_db = p_.x[d] - p_.x[b];
+      const double w = kernel_.W(x_db.norm());
+      sum += w * p_.sigma[b];
+      head += w * p_.rho[b] * g.dot(x_db);
+      wsum += w;
+    }
+    if (wsum <= 0.0) {
+      p_.sigma[d].setZero();
+      continue;
+    }
+    Tensor3 s = sum / wsum;
+    if (condition_ == BedCondition::free_slip) {
+      Tensor3 Q = Tensor3::Identity();
+      Q.topLeftCorner<dim, dim>() -= 2.0 * p_.normal[d] * p_.normal[d].transpose();
+      s = Q * s * Q;
+    }
+    s.diagonal().array() -= head / wsum;
+    p_.sigma[d] = s;
+  }
+}
+
+void Solver::accelerations() {
+  Stopwatch sw{timers_.forces};
+  const std::size_t n = p_.n_material;
+  const bool viscous = diffusion_.model != Diffusion::none && diffusion_.model != Diffusion::artificial_viscosity;
+  const bool artificial = diffusion_.model == Diffusion::artificial_viscosity;
+  const bool friction = condition_ == BedCondition::friction;
+  const double eps = 0.01 * h_ * h_;
+  const double av_alpha = case_data_.av_alpha, av_beta = case_data_.av_beta;
+  // In-plane σ/ρ² of every particle, read by all its neighbours.
+  s_rho2_.resize(p_.size());
+  auto& s_rho2 = s_rho2_;
+#pragma omp parallel for
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    s_rho2[i] = p_.sigma[i].topLeftCorner<dim, dim>() / (p_.rho[i] * p_.rho[i]);
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < n; ++a) {
+    Vec acc = Vec::Zero(), acc_bed = Vec::Zero(), bed_normal = Vec::Zero();
+    const Vec xa = p_.x[a], ua = p_.u[a];
+    const double rho_a = p_.rho[a], eta_a = p_.eta[a];
+    for (auto q = nbr_.begin(a); q < nbr_.end(a); ++q) {
+      const auto b = nbr_.j(q);
+      const Vec x_ab = xa - p_.x[b];
+      const double F = nbr_.F(q);
+      const Vec gradW = F * x_ab;
+      const double m_b = p_.mass[b];
+      // (1/ρ ∇·σ)_a = Σ_b m_b (σ_a/ρ_a² + σ_b/ρ_b²)·∇_a W_ab
+      Vec term = m_b * ((s_rho2[a] + s_rho2[b]) * gradW);
+      const Vec u_ab = ua - p_.u[b];
+      const double r2 = x_ab.squaredNorm();
+      const bool bed = b >= n;
+      if (viscous) {
+        // (1/ρ ∇·(η∇u))_a, Morris et al. (1997): Σ m_b (η_a+η_b)/(ρ_aρ_b) (x_ab·∇W)/(r²+0.01h²) u_ab
+        const double eta_b = bed ? eta_a : p_.eta[b];
+        term += (m_b * (eta_a + eta_b) / (rho_a * p_.rho[b]) * F * r2 / (r2 + eps)) * u_ab;
+      } else if (artificial) {
+        const double ux = u_ab.dot(x_ab);
+        if (ux < 0.0) {
+          const double mu = h_ * ux / (r2 + eps);
+          const double Pi = (-av_alpha * c_p_ * mu + av_beta * mu * mu) / (0.5 * (rho_a + p_.rho[b]));
+          term -= m_b * Pi * gradW;
+        }
+      }
+      if (friction && bed) {
+        acc_bed += term;
+        bed_normal += kernel_.W(std::sqrt(r2)) * p_.normal[b];
+      } else {
+        acc += term;
+      }
+    }
+    if (friction && bed_normal.squaredNorm() > 0.0) {
+      // Coulomb bed friction: the tangential bed traction is at most tan δ times the normal one.
+      const Vec nrm = bed_normal.normalized();
+      const double normal_part = acc_bed.dot(nrm);
+      Vec tangential = acc_bed - normal_part * nrm;
+      const double limit = tan_bed_friction_ * std::max(normal_part, 0.0);
+      const double t = tangential.norm();
+      if (t > limit) tangential *= limit / t;
+      acc_bed = normal_part * nrm + tangential;
+    }
+    p_.a[a] = acc + acc_bed + gravity_;
+  }
+}
+
+void Solver::check_domain() const {
+  const std::size_t n = p_.n_material;
+  std::size_t bad = n;
+  const Domain& d = domain_;
+#pragma omp parallel for reduction(min : bad)
+  for (std::size_t a = 0; a < n; ++a) {
+    const Vec& x = p_.x[a];
+    if (!x.allFinite() || !p_.u[a].allFinite() || x.x() < d.xmin || x.x() > d.xmax || x.y() < d.ymin)
+      bad = std::min(bad, a);
+  }
+  if (bad == n) return;
+  const Vec& x = p_.x[bad];
+  std::string what, cause;
+  if (!x.allFinite() || !p_.u[bad].allFinite()) {
+    what = "a non-finite position or velocity";
+    cause = "the run became unstable: a time step too large (lower numerics.cfl) or a spacing too coarse";
+  } else if (x.x() > d.xmax) {
+    what = fmt::format("passed the end of the bed (x = {:.4g} m along the bed > {:.4g} m)", x.x(), d.xmax);
+    cause = "the bed is too short for this runout: lengthen bed.length";
+  } else {
+    what = fmt::format("gone through the bed or wall (x = {:.4g} m, y = {:.4g} m in the bed frame)", x.x(), x.y());
+    cause = "the boundary did not hold it: a time step too large or too few dummy layers";
+  }
+  throw SimulationError(fmt::format("at t = {:.6g} s (step {}): particle {} has {}; likely cause: {}", time_,
+                                    steps_ + 1, p_.id[bad], what, cause));
+}
+
+}  // namespace gransph
