@@ -92,6 +92,14 @@ const std::vector<Spec>& schema() {
       {"numerics", "smoothing_ratio", &Case::smoothing_ratio, 1.2, "", 1.0, 2.0, false, false, {}, "h / Δx"},
       {"numerics", "kernel", &Case::kernel, "cubic_spline", "", -inf, inf, false, false,
        {"cubic_spline", "wendland_c2"}, "smoothing kernel (support 2h)"},
+      {"numerics", "velocity_gradient", &Case::velocity_gradient, "corrected", "", -inf, inf, false, false,
+       {"corrected", "standard"},
+       "standard: Σ V_b (u_b − u_a) ⊗ ∇W (Bui et al. 2008); corrected: times A⁻¹, A = Σ V_b x_ba ⊗ ∇W, "
+       "exact for linear fields (falls back to standard where det A < 0.25, near-isolated particles)"},
+      {"numerics", "density", &Case::density_update, "summation", "", -inf, inf, false, false,
+       {"summation", "continuity"},
+       "continuity: Dρ/Dt = Σ m_b u_ab·∇W (I&G 1); summation: Σ m_b W_ab with the free-surface form "
+       "ρ_Σ + max(0, ρ_prev − ρ_Σ) ρ₀/ρ_prev (no drift of density against particle spacing)"},
       {"numerics", "diffusion", &Case::diffusion, "dp", "", -inf, inf, false, false,
        {"dp", "mc", "eta0", "none", "artificial_viscosity"},
        "stabilisation: dp (Drucker–Prager η, I&G), mc (Mohr–Coulomb η), eta0 (μ_eΔt), none, or Monaghan artificial viscosity"},
@@ -109,6 +117,9 @@ const std::vector<Spec>& schema() {
        "Monaghan α (diffusion = artificial_viscosity)"},
       {"numerics", "av_beta", &Case::av_beta, 0.0, "", 0.0, 10.0, false, false, {},
        "Monaghan β (diffusion = artificial_viscosity)"},
+      {"numerics", "contact_threshold", &Case::contact_threshold, 0.02, "", 0.0, 1.0, false, false, {},
+       "a compressive contact pressure K (ρ/ρ₀ − 1 − threshold) acts where the (summation) density exceeds "
+       "ρ₀ by more than this, so stress-free particles cannot clump (0: off; not in I&G, a regularisation)"},
       {"numerics", "reorder_interval", &Case::reorder_interval, 100, "steps", 0.0, 1e9, false, false, {},
        "re-sort material particles by cell every this many steps (0: never)"},
       // [shear]

@@ -28,10 +28,10 @@ struct Case {
   bool front_wall;
   // [numerics]
   double particle_spacing, smoothing_ratio;
-  std::string kernel, diffusion;
+  std::string kernel, diffusion, velocity_gradient, density_update;
   double eta_min, eta_max;
   double cfl, cfl_viscous, cfl_force, gravity;
-  double av_alpha, av_beta;
+  double av_alpha, av_beta, contact_threshold;
   int reorder_interval;
   // [shear]
   double shear_rate, shear_pressure, shear_k0;

@@ -1,7 +1,7 @@
 #pragma once
 // Shared vocabulary: the spatial dimension, vector and tensor aliases, particle kinds.
 // Only the files that must know the dimension (kernels, geometry, these aliases) use `dim`.
-#include <Eigen/Core>
+#include <Eigen/Dense>
 #include <cstdint>
 
 namespace gransph {

@@ -41,7 +41,9 @@ Solver::Solver(const Case& c)
       h_(c.smoothing_length()),
       dx_(c.particle_spacing),
       rho0_(c.density),
-      tan_bed_friction_(std::tan(c.bed_friction_angle * deg)) {
+      tan_bed_friction_(std::tan(c.bed_friction_angle * deg)),
+      corrected_gradient_(c.velocity_gradient == "corrected"),
+      summation_density_(c.density_update == "summation") {
   if (setup_ == Setup::simple_shear) gravity_.setZero();
   drho_dt_.assign(p_.n_material, 0.0);
   // Cell order from the start: boundary particles never move, so they stay sorted.
@@ -173,21 +175,41 @@ void Solver::stress_update(double dt) {
   Stopwatch sw{timers_.stress};
   const std::size_t n = p_.n_material;
   const double eta0 = material_.G * dt;  // μ_e Δt (I&G 13)
+  const bool moving_walls = setup_ == Setup::simple_shear;
+  const bool summation = summation_density_;
+  const double W0 = kernel_.W(0.0);
   // Velocity gradient (∇u)_a = Σ_b V_b (u_b − u_a) ⊗ ∇_a W_ab and Dρ_a/Dt = Σ_b m_b u_ab·∇_a W_ab;
   // then the stress update of each particle on its own.
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    Mat grad_u = Mat::Zero();
-    double drho = 0.0;
+    Mat grad_u = Mat::Zero(), A = Mat::Zero();
+    double drho = 0.0, rho_sum = summation ? p_.mass[a] * W0 : 0.0;
     const Vec xa = p_.x[a], ua = p_.u[a];
     for (auto q = nbr_.begin(a); q < nbr_.end(a); ++q) {
       const auto b = nbr_.j(q);
-      const Vec gradW = nbr_.F(q) * (xa - p_.x[b]);
+      const Vec x_ab = xa - p_.x[b];
+      const Vec gradW = nbr_.F(q) * x_ab;
       const Vec du = p_.u[b] - ua;
-      grad_u.noalias() += (p_.mass[b] / p_.rho[b]) * du * gradW.transpose();
-      drho -= p_.mass[b] * du.dot(gradW);
+      const double V_b = p_.mass[b] / p_.rho[b];
+      grad_u.noalias() += V_b * du * gradW.transpose();
+      A.noalias() -= V_b * x_ab * gradW.transpose();
+      // Continuity sees the wall's own velocity (at rest), not the mirrored dummy velocity
+      // (Adami et al. 2012): a particle sliding along the bed neither compresses nor dilates.
+      // (The simple-shear frame moves with the prescribed field: its velocity is its own.)
+      if (summation) rho_sum += p_.mass[b] * kernel_.W(x_ab.norm());
+      else drho -= p_.mass[b] * (b < n || moving_walls ? du : Vec(-ua)).dot(gradW);
+    }
+    // Free-surface summation density (as SPHinXsys): ρ = ρ_Σ + max(0, ρ_prev − ρ_Σ) ρ₀/ρ_prev
+    // takes the summation where the support is full and keeps ρ ≈ ρ₀ where it is cut by the
+    // free surface; stored as a rate so the update below stays one formula.
+    if (summation) {
+      const double rho_prev = p_.rho[a];
+      const double rho_new = rho_sum + std::max(0.0, rho_prev - rho_sum) * rho0_ / rho_prev;
+      drho = (rho_new - rho_prev) / dt;
     }
     drho_dt_[a] = drho;
+    // Kernel-gradient correction: exact for a linear velocity field, where A is well conditioned.
+    if (corrected_gradient_ && A.determinant() > 0.25) grad_u = grad_u * A.inverse();
     const Tensor3 strain_rate = embed(0.5 * (grad_u + grad_u.transpose()));  // (I&G 4)
     const Tensor3 spin = embed(0.5 * (grad_u - grad_u.transpose()));         // (I&G 5)
     const StressUpdate s = update_stress(material_, p_.sigma[a], strain_rate, spin, dt);
@@ -245,6 +267,11 @@ void Solver::boundary_stress() {
       s = Q * s * Q;
     }
     s.diagonal().array() -= head / wsum;
+    // A wall cannot pull on a granular material: the extrapolated stress obeys the same tension
+    // cut-off and yield surface (on a slope the gravity correction lowers the pressure at the
+    // upslope wall and could otherwise turn it into tension).
+    tension_crack(material_, s);
+    return_to_yield(material_, s);
     p_.sigma[d] = s;
   }
 }
@@ -257,12 +284,21 @@ void Solver::accelerations() {
   const bool friction = condition_ == BedCondition::friction;
   const double eps = 0.01 * h_ * h_;
   const double av_alpha = case_data_.av_alpha, av_beta = case_data_.av_beta;
+  const bool contact = case_data_.contact_threshold > 0.0;
+  const double contact_threshold = case_data_.contact_threshold;
   // In-plane σ/ρ² of every particle, read by all its neighbours.
   s_rho2_.resize(p_.size());
   auto& s_rho2 = s_rho2_;
 #pragma omp parallel for
-  for (std::size_t i = 0; i < p_.size(); ++i)
+  for (std::size_t i = 0; i < p_.size(); ++i) {
     s_rho2[i] = p_.sigma[i].topLeftCorner<dim, dim>() / (p_.rho[i] * p_.rho[i]);
+    // Contact pressure K (ρ/ρ₀ − 1 − threshold)₊: stress-free particles (tension cut) have
+    // nothing else that keeps them apart, and would clump at free surfaces and cracks.
+    if (i < n && contact) {
+      const double excess = p_.rho[i] / rho0_ - 1.0 - contact_threshold;
+      if (excess > 0.0) s_rho2[i].diagonal().array() -= material_.K * excess / (p_.rho[i] * p_.rho[i]);
+    }
+  }
 
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {

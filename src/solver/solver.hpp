@@ -66,6 +66,7 @@ class Solver {
   BedCondition condition_;
   Vec gravity_;
   double c_p_, h_, dx_, rho0_, tan_bed_friction_;
+  bool corrected_gradient_, summation_density_;
   double time_ = 0.0, last_dt_ = 0.0;
   long steps_ = 0;
   std::vector<double> drho_dt_;
