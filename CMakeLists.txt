@@ -29,7 +29,14 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+# One find_package for VTK with every component any target uses (the renderer's components bring
+# imported dependencies — X11, GLEW, Freetype — that must be visible where VTK is found).
+set(GRANSPH_VTK_COMPONENTS CommonCore CommonDataModel IOXML)
+if(GRANSPH_RENDER)
+  list(APPEND GRANSPH_VTK_COMPONENTS CommonExecutionModel CommonMisc IOCore IOXMLParser IOImage
+       RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle)
+endif()
+find_package(VTK 9.1 REQUIRED COMPONENTS ${GRANSPH_VTK_COMPONENTS})
 
 # The revision the build came from, for run.json.
 execute_process(COMMAND git describe --always --dirty --abbrev=12

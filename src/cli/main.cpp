@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
   check->add_option("--set", sets, "override a case key: section.key=value (repeatable)");
 
   auto* schema = app.add_subcommand("schema", "print every case-file key: type, unit, default, allowed values");
+  bool markdown = false;
+  schema->add_flag("--markdown", markdown, "as the Markdown tables of cases/README.md");
 
 #ifdef GRANSPH_HAVE_RENDER
   gransph::render::Options render_opts;
@@ -62,6 +64,17 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
+    if (*schema && markdown) {
+      std::string section;
+      for (const auto& k : gransph::schema_documentation()) {
+        if (k.section != section) {
+          section = k.section;
+          std::cout << fmt::format("\n### [{}]\n\n| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n", section);
+        }
+        std::cout << fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.key, k.type, k.unit, k.default_value, k.allowed, k.doc);
+      }
+      return 0;
+    }
     if (*schema) {
       for (const auto& k : gransph::schema_documentation())
         std::cout << fmt::format("{}.{}  ({}{})  default: {}  allowed: {}\n    {}\n", k.section, k.key, k.type,

@@ -35,6 +35,10 @@ void NeighbourList::build(const std::vector<Vec>& x, std::size_t n_material, con
   // Counting sort of particles into cells.
   cell_of_.resize(n);
   cell_start_.assign(nx * ny + 1, 0);
+  bool finite = true;
+#pragma omp parallel for reduction(&& : finite)
+  for (std::size_t i = 0; i < n; ++i) finite = finite && x[i].allFinite();
+  if (!finite) throw SimulationError("neighbour search: a particle position is not finite");
 #pragma omp parallel for
   for (std::size_t i = 0; i < n; ++i) {
     const auto cx = static_cast<std::size_t>((x[i].x() - xmin) / cell);

@@ -1,5 +1,9 @@
 add_executable(unit_tests
   test_kernel.cpp
+  test_neighbours.cpp
+  test_drucker_prager.cpp
+  test_case.cpp
 )
 target_link_libraries(unit_tests PRIVATE gransph_solver gransph_catch_main)
+target_compile_definitions(unit_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(unit_tests PROPERTIES LABELS unit)

@@ -1,0 +1,47 @@
+#include "colour_maps.hpp"
+
+#include <vtkColorTransferFunction.h>
+#include <vtkNew.h>
+
+#include <array>
+
+namespace gransph::render {
+namespace {
+
+using Anchors = std::array<unsigned, 9>;  // 0xRRGGBB at t = 0, 1/8, ..., 1
+
+// Nine equally spaced samples of matplotlib's viridis and plasma (CC0); interpolated in CIELAB,
+// which keeps the maps' perceptual uniformity between samples.
+constexpr Anchors viridis = {0x440154, 0x472D7B, 0x3B528B, 0x2C728E, 0x21908C,
+                             0x27AD81, 0x5DC863, 0xAADC32, 0xFDE725};
+constexpr Anchors plasma = {0x0D0887, 0x4C02A1, 0x7E03A8, 0xA92395, 0xCC4678,
+                            0xE56B5D, 0xF89441, 0xFDC328, 0xF0F921};
+
+}  // namespace
+
+vtkSmartPointer<vtkLookupTable> make_lookup_table(ColourMap map, double min, double max, bool log) {
+  const Anchors& anchors = map == ColourMap::viridis ? viridis : plasma;
+  vtkNew<vtkColorTransferFunction> ctf;
+  ctf->SetColorSpaceToLab();
+  for (size_t i = 0; i < anchors.size(); ++i) {
+    const unsigned c = anchors[i];
+    ctf->AddRGBPoint(i / 8.0, ((c >> 16) & 0xFF) / 255.0, ((c >> 8) & 0xFF) / 255.0,
+                     (c & 0xFF) / 255.0);
+  }
+  auto lut = vtkSmartPointer<vtkLookupTable>::New();
+  const int n = 256;
+  lut->SetNumberOfTableValues(n);
+  if (log) lut->SetScaleToLog10();
+  lut->SetRange(min, max);
+  lut->SetUseBelowRangeColor(false);
+  lut->SetUseAboveRangeColor(false);
+  // The table last: vtkLookupTable::Build() keeps values inserted after the last change.
+  for (int i = 0; i < n; ++i) {
+    double rgb[3];
+    ctf->GetColor(i / double(n - 1), rgb);
+    lut->SetTableValue(i, rgb[0], rgb[1], rgb[2], 1.0);
+  }
+  return lut;
+}
+
+}  // namespace gransph::render

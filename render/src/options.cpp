@@ -1,0 +1,94 @@
+// The render command-line flags (CLI11), validated as they are parsed.
+#include "gransph/render/render.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace gransph::render {
+namespace {
+
+const std::vector<std::string> all_fields{"plastic_strain", "speed"};
+
+// Whole-string number parse; nullopt on anything else.
+std::optional<double> parse_double(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (*end != '\0' || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::optional<int> parse_int(const std::string& s) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 6)
+    return std::nullopt;
+  return std::atoi(s.c_str());
+}
+
+}  // namespace
+
+void add_options(CLI::App& cmd, Options& opts) {
+  cmd.add_option("OUTDIR", opts.out_dir, "A run's output folder (holds <case>.pvd and frames/)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+
+  cmd.add_option_function<std::vector<std::string>>(
+         "--field",
+         [&opts](const std::vector<std::string>& asked) {
+           opts.fields.clear();
+           for (const auto& f : asked) {
+             const auto add = f == "all" ? all_fields : std::vector<std::string>{f};
+             for (const auto& a : add)
+               if (std::find(opts.fields.begin(), opts.fields.end(), a) == opts.fields.end())
+                 opts.fields.push_back(a);
+           }
+         },
+         "Field(s) to colour by: plastic_strain, speed or all (default all; repeatable)")
+      ->check(CLI::IsMember({"plastic_strain", "speed", "all"}))
+      ->type_name("FIELD");
+
+  cmd.add_option_function<std::string>(
+         "--size",
+         [&opts](const std::string& s) {
+           const auto x = s.find_first_of("xX");
+           const auto w = x == std::string::npos ? std::nullopt : parse_int(s.substr(0, x));
+           const auto h = x == std::string::npos ? std::nullopt : parse_int(s.substr(x + 1));
+           if (!w || !h)
+             throw CLI::ValidationError("--size", "expected WIDTHxHEIGHT in pixels, e.g. 1280x720, got '" + s + "'");
+           if (*w < 64 || *h < 64 || *w > 8192 || *h > 8192)
+             throw CLI::ValidationError("--size", fmt::format("{}x{} is outside 64x64 .. 8192x8192", *w, *h));
+           opts.width = *w;
+           opts.height = *h;
+         },
+         fmt::format("Picture size in pixels (default {}x{})", opts.width, opts.height))
+      ->type_name("WxH");
+
+  cmd.add_option_function<std::string>(
+         "--range",
+         [&opts](const std::string& s) {
+           const auto colon = s.find(':');
+           const auto lo = colon == std::string::npos ? std::nullopt : parse_double(s.substr(0, colon));
+           const auto hi = colon == std::string::npos ? std::nullopt : parse_double(s.substr(colon + 1));
+           if (!lo || !hi)
+             throw CLI::ValidationError("--range", "expected MIN:MAX (two numbers), e.g. 0:2.5, got '" + s + "'");
+           if (!(*lo < *hi))
+             throw CLI::ValidationError("--range", fmt::format("MIN must be below MAX, got {}:{}", *lo, *hi));
+           opts.range = std::make_pair(*lo, *hi);
+         },
+         "Fixed colour range for every field asked (default 0 to the sequence's maximum)")
+      ->type_name("MIN:MAX");
+
+  cmd.add_flag("--log", opts.log,
+               "Log colour scale for plastic strain (lower end: --range MIN, else max/1000)");
+
+  cmd.add_option("--every", opts.every, "Render every N-th frame of the pvd (default 1)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("N");
+
+  cmd.add_flag("--mp4", opts.mp4,
+               "Also join each field's PNGs into OUTDIR/png/<case>_<field>.mp4 (needs ffmpeg on PATH)");
+}
+
+}  // namespace gransph::render

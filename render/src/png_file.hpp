@@ -1,0 +1,14 @@
+// Writing a picture as a PNG file, whole or not at all.
+#pragma once
+
+#include <filesystem>
+
+class vtkImageData;
+
+namespace gransph::render {
+
+// Encodes `image` as PNG (zlib level `compression`, 0..9) into a temporary file beside `path`,
+// then renames it to `path`. Throws std::runtime_error naming the file on failure.
+void write_png(vtkImageData* image, const std::filesystem::path& path, int compression);
+
+}  // namespace gransph::render

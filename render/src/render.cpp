@@ -1,0 +1,171 @@
+// gransph::render::run — a run's pvd in, one PNG sequence per field out.
+#include "gransph/render/render.hpp"
+
+#include "ffmpeg.hpp"
+#include "frame_data.hpp"
+#include "image_check.hpp"
+#include "png_file.hpp"
+#include "pvd.hpp"
+#include "scene.hpp"
+
+#include <vtkImageData.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace gransph::render {
+namespace {
+
+constexpr int png_compression = 4;   // zlib level: near level 6's size, much faster
+constexpr int mp4_fps = 10;
+constexpr double cache_bytes = 128e6;  // keep the first pass's frames in memory up to this
+
+FieldStyle style_of(const std::string& field) {
+  if (field == "plastic_strain")
+    return {field, "plastic strain", "accumulated plastic strain [-]", ColourMap::viridis, 0, 1, false};
+  if (field == "speed") return {field, "speed", "speed [m/s]", ColourMap::plasma, 0, 1, false};
+  throw std::runtime_error(fmt::format("unknown field '{}' (expected plastic_strain or speed)", field));
+}
+
+void validate(const Options& o) {
+  if (o.out_dir.empty()) throw std::runtime_error("no output folder given");
+  if (o.fields.empty()) throw std::runtime_error("no field asked (expected plastic_strain and/or speed)");
+  for (const auto& f : o.fields) style_of(f);
+  if (o.width < 64 || o.height < 64 || o.width > 8192 || o.height > 8192)
+    throw std::runtime_error(fmt::format("picture size {}x{} is outside 64x64 .. 8192x8192", o.width, o.height));
+  if (o.every < 1) throw std::runtime_error(fmt::format("--every {}: must be 1 or more", o.every));
+  if (o.range && !(o.range->first < o.range->second))
+    throw std::runtime_error(fmt::format("--range {}:{}: MIN must be below MAX", o.range->first, o.range->second));
+  if (o.log && o.range && o.range->first <= 0)
+    throw std::runtime_error(fmt::format("--log with --range {}:{}: a log scale needs MIN > 0", o.range->first, o.range->second));
+}
+
+// Decimals for "t = ... s" that tell consecutive frames apart.
+int time_decimals(const std::vector<double>& times) {
+  double step = INFINITY;
+  for (size_t i = 1; i < times.size(); ++i)
+    if (double d = std::abs(times[i] - times[i - 1]); d > 0) step = std::min(step, d);
+  if (!std::isfinite(step)) return 3;
+  return std::clamp(static_cast<int>(std::ceil(-std::log10(step) - 1e-9)), 2, 6);
+}
+
+}  // namespace
+
+int run(const Options& opts) {
+  validate(opts);
+  const fs::path out_dir(opts.out_dir);
+  const Pvd pvd = read_pvd(find_pvd(out_dir));
+  auto say = [&](const std::string& line) {
+    if (!opts.quiet) std::fprintf(stdout, "%s\n", line.c_str()), std::fflush(stdout);
+  };
+
+  std::vector<size_t> selected;
+  for (size_t i = 0; i < pvd.frames.size(); i += static_cast<size_t>(opts.every)) selected.push_back(i);
+
+  // First pass: the run's extent, each field's maximum and the times; frames kept if small.
+  std::vector<FrameData> cache;
+  std::vector<double> times;
+  std::array<double, 4> bounds{1, -1, 1, -1};
+  std::vector<double> max(opts.fields.size(), 0.0);
+  std::optional<double> spacing;
+  double cached = 0;
+  bool caching = true;
+  for (size_t i : selected) {
+    FrameData f = read_frame(pvd.frames[i].file, opts.fields);
+    times.push_back(f.time.value_or(pvd.frames[i].timestep));
+    if (f.bounds[0] <= f.bounds[1]) {
+      const bool first = !(bounds[0] <= bounds[1]);
+      for (int k = 0; k < 4; k += 2) {
+        bounds[k] = first ? f.bounds[k] : std::min(bounds[k], f.bounds[k]);
+        bounds[k + 1] = first ? f.bounds[k + 1] : std::max(bounds[k + 1], f.bounds[k + 1]);
+      }
+    }
+    for (size_t k = 0; k < opts.fields.size(); ++k) max[k] = std::max(max[k], f.field_max[opts.fields[k]]);
+    if (!spacing) spacing = infer_spacing(f);
+    cached += (f.material->GetNumberOfPoints() * (12.0 + 4.0 * opts.fields.size()) +
+               f.boundary->GetNumberOfPoints() * 12.0);
+    caching = caching && cached <= cache_bytes;
+    if (caching) cache.push_back(std::move(f));
+  }
+  if (!caching) cache.clear();
+
+  const double extent = std::max(bounds[1] - bounds[0], bounds[3] - bounds[2]);
+  const double dx = spacing.value_or(extent > 0 ? extent / 100 : 0.01);
+  // Discs of radius dx/sqrt(2) cover a square lattice of spacing dx: the mass reads as a continuum.
+  const double radius = 0.72 * dx;
+
+  std::vector<FieldStyle> styles;
+  for (size_t k = 0; k < opts.fields.size(); ++k) {
+    FieldStyle s = style_of(opts.fields[k]);
+    s.log = opts.log && s.array == "plastic_strain";
+    const double top = max[k] > 0 ? max[k] : 1.0;  // an all-zero field still gets a valid range
+    if (opts.range) {
+      s.min = opts.range->first, s.max = opts.range->second;
+    } else {
+      s.min = s.log ? top / 1000 : 0.0, s.max = top;
+    }
+    styles.push_back(s);
+  }
+
+  const View2D view = fit_view(bounds, radius, opts.width, opts.height);
+  Scene scene(view, radius, styles);
+  say(fmt::format("render {}: {} of {} frames, {} particle spacing {:.4g} m, {}x{} ({})", pvd.case_name,
+                  selected.size(), pvd.frames.size(), spacing ? "inferred" : "assumed", dx, opts.width,
+                  opts.height, scene.gl_version()));
+
+  std::vector<fs::path> dirs;
+  for (const auto& s : styles) {
+    dirs.push_back(out_dir / "png" / s.array);
+    std::error_code ec;
+    fs::create_directories(dirs.back(), ec);
+    if (ec) throw std::runtime_error(fmt::format("{}: cannot make the folder ({})", dirs.back().string(), ec.message()));
+  }
+
+  // Second pass: draw and write.
+  const int decimals = time_decimals(times);
+  std::vector<std::vector<fs::path>> written(styles.size());
+  for (size_t n = 0; n < selected.size(); ++n) {
+    const size_t i = selected[n];
+    const FrameData frame = caching ? std::move(cache[n]) : read_frame(pvd.frames[i].file, opts.fields);
+    scene.set_frame(frame);
+    for (size_t k = 0; k < styles.size(); ++k) {
+      const std::string title = fmt::format("{}     {}     t = {:.{}f} s", pvd.case_name, styles[k].name,
+                                            times[n], decimals);
+      vtkImageData* image = scene.render(k, title);
+      if (n == 0) {
+        const std::string problem = blank_frame_problem(image_stats(image, view.scene_px, background_rgb));
+        if (!problem.empty())
+          throw std::runtime_error(fmt::format("{}: first frame renders blank ({}): {}",
+                                               pvd.frames[i].file.string(), styles[k].array, problem));
+      }
+      const fs::path png = dirs[k] / fmt::format("{}_{}_{:06d}.png", pvd.case_name, styles[k].array, i);
+      write_png(image, png, png_compression);
+      written[k].push_back(png);
+    }
+  }
+  for (size_t k = 0; k < styles.size(); ++k)
+    say(fmt::format("wrote {} PNGs to {} (colour range {:.4g} .. {:.4g}{})", written[k].size(),
+                    dirs[k].string(), styles[k].min, styles[k].max, styles[k].log ? ", log" : ""));
+
+  if (opts.mp4) {
+    if (!ffmpeg_on_path()) {
+      // Said even with quiet: the user asked for something that was not done.
+      std::fprintf(stderr, "--mp4: ffmpeg is not on PATH, so no mp4 was made (the PNGs are complete)\n");
+    } else {
+      for (size_t k = 0; k < styles.size(); ++k) {
+        const fs::path mp4 = out_dir / "png" / fmt::format("{}_{}.mp4", pvd.case_name, styles[k].array);
+        write_mp4(written[k], mp4, mp4_fps);
+        say(fmt::format("wrote {}", mp4.string()));
+      }
+    }
+  }
+  return 0;
+}
+
+}  // namespace gransph::render

@@ -1,0 +1,71 @@
+// The picture of one frame: particles as flat discs on a fixed 2D camera, a colour bar and a
+// title line, drawn off-screen into an OSMesa context.
+#pragma once
+
+#include "colour_maps.hpp"
+#include "frame_data.hpp"
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+class vtkImageData;
+
+namespace gransph::render {
+
+struct FieldStyle {
+  std::string array;      // point array drawn, e.g. "plastic_strain"
+  std::string name;       // for the title line, e.g. "plastic strain"
+  std::string bar_title;  // colour-bar title with units, e.g. "accumulated plastic strain [-]"
+  ColourMap map;
+  double min, max;        // the fixed colour range of the whole sequence
+  bool log;
+};
+
+// The fixed 2D camera: world (x, y) -> pixel (x from the left, y from the bottom; pixel i spans
+// [i, i+1)). The world box is centred in the scene area (between the title band at the top and
+// the colour-bar band at the bottom) with a margin.
+struct View2D {
+  int width, height;
+  double centre_x, centre_y;  // world point at the window centre
+  double world_per_pixel;
+  std::array<double, 4> scene_px;  // the scene area in pixels: x0 x1 y0 y1
+
+  std::array<double, 2> to_pixel(double x, double y) const {
+    return {width / 2.0 + (x - centre_x) / world_per_pixel,
+            height / 2.0 + (y - centre_y) / world_per_pixel};
+  }
+};
+
+// Frames `bounds` (xmin xmax ymin ymax, the whole run's extent; discs of `disc_radius` reach
+// beyond it) in a width x height picture.
+View2D fit_view(const std::array<double, 4>& bounds, double disc_radius, int width, int height);
+
+inline constexpr std::array<double, 3> background_rgb{1.0, 1.0, 1.0};
+inline constexpr std::array<double, 3> boundary_rgb{0.62, 0.62, 0.62};
+
+class Scene {
+ public:
+  // disc_radius in world units (at least ~1 px is enforced). Throws std::runtime_error if the
+  // OpenGL context cannot be made.
+  Scene(const View2D& view, double disc_radius, const std::vector<FieldStyle>& fields);
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  void set_frame(const FrameData& frame);
+  // Draws field `field` (index into the constructor's list) with the given title line and
+  // returns the RGB picture (owned by the scene, valid until the next call).
+  vtkImageData* render(size_t field, const std::string& title);
+
+  const View2D& view() const { return view_; }
+  std::string gl_version() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  View2D view_;
+};
+
+}  // namespace gransph::render

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The command line as a user meets it: bad input gives one clear line and a non-zero exit, nothing
+# runs; check prints the resolved case; an earlier run's output is not clobbered.
+set -u
+gransph=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fails=0 passes=0
+expect() {  # expect NAME EXIT_CODE REGEX -- command...
+  local name=$1 code=$2 regex=$3; shift 4
+  local out rc
+  out=$("$@" 2>&1); rc=$?
+  if [ "$rc" -eq "$code" ] && grep -qE -e "$regex" <<<"$out"; then
+    passes=$((passes + 1))
+  else
+    fails=$((fails + 1)); echo "FAILED: $name (exit $rc, wanted $code; output did not match /$regex/):"; echo "$out" | head -5
+  fi
+}
+
+printf '[material]\ndensity = "heavy"\n' > "$work/type.toml"
+expect "wrong type" 2 "type.toml: \[material\] density: expected number" -- "$gransph" check "$work/type.toml"
+printf '[numerics]\nkernal = "wendland_c2"\n' > "$work/unknown.toml"
+expect "unknown key" 2 "unknown.toml: \[numerics\] kernal: unknown key \(did you mean 'kernel'\?\)" -- "$gransph" run "$work/unknown.toml" --out "$work/o1"
+[ ! -e "$work/o1" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: a bad case created output"; }
+printf '\x00\x01\x02binary' > "$work/binary.toml"
+expect "binary file" 2 "binary.toml: line 1, column 1: not valid TOML" -- "$gransph" check "$work/binary.toml"
+: > "$work/empty.toml"
+expect "empty file" 2 "empty.toml: \[material\] density: missing" -- "$gransph" check "$work/empty.toml"
+expect "missing file" 2 "nope.toml: cannot read the case file: no such file" -- "$gransph" check "$work/nope.toml"
+expect "bad --set" 2 "--set bed.inclination=steep\): \[bed\] inclination: expected number" -- \
+  "$gransph" check "$src/cases/inclined_collapse.toml" --set bed.inclination=steep
+expect "malformed --set" 2 "expected section.key=value" -- "$gransph" check "$src/cases/inclined_collapse.toml" --set inclination
+expect "check prints the resolved case" 0 "^eta_max = [0-9.e+-]+$" -- "$gransph" check "$src/cases/inclined_collapse.toml"
+expect "help" 0 "--threads" -- "$gransph" run --help
+
+# A short run, then a second one into the same folder is refused unless --overwrite.
+expect "short run" 0 "completed" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --set case.end_time=0.0004
+expect "no clobber" 2 "holds the output of an earlier run; use --overwrite" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --quiet
+expect "overwrite" 0 "" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --quiet --overwrite --set case.end_time=0.0004
+for f in simple_shear.pvd frames/simple_shear_000000.vtu frames/simple_shear_000002.vtu diagnostics.csv shear.csv run.json; do
+  [ -s "$work/run/$f" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: missing $f"; }
+done
+grep -q '"status": "completed"' "$work/run/run.json" && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: run.json status"; }
+ls -a "$work/run" "$work/run/frames" | grep -q '\.tmp' && { fails=$((fails + 1)); echo "FAILED: temporary files left"; } || passes=$((passes + 1))
+
+echo "cli: $passes passed, $fails failed"
+[ "$fails" -eq 0 ]

@@ -1,0 +1,81 @@
+#include "scenes.hpp"
+
+#include "scene.hpp"
+
+#include <vtkNew.h>
+#include <vtkPNGReader.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace gransph::render::testing {
+
+std::array<double, 2> rotated(double x, double y, double degrees) {
+  const double a = degrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
+  return {c * x - s * y, s * x + c * y};
+}
+
+synthetic::Particles two_blocks(double degrees) {
+  synthetic::Particles p;
+  auto add = [&](double x, double y, int kind, double strain, double speed) {
+    const auto r = rotated(x, y, degrees);
+    p.add(r[0], r[1], kind, strain, speed);
+  };
+  for (int row = 0; row < 2; ++row)
+    for (int i = 0; i <= 100; ++i) add(i * dx, -(row + 0.5) * dx, 1, 0, 0);
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i) {
+      add(0.1 + (i + 0.5) * dx, (j + 0.5) * dx, 0, 0.0, 2.0);
+      add(0.6 + (i + 0.5) * dx, (j + 0.5) * dx, 0, 1.5, 0.0);
+    }
+  return p;
+}
+
+TempDir::TempDir() {
+  std::string tmpl = (fs::temp_directory_path() / "gransph_render_test.XXXXXX").string();
+  if (!::mkdtemp(tmpl.data())) throw std::runtime_error("cannot make a temp folder");
+  path = tmpl;
+}
+
+TempDir::~TempDir() {
+  if (std::getenv("GRANSPH_RENDER_TEST_KEEP")) {  // to look at the pictures
+    std::printf("kept %s\n", path.c_str());
+    return;
+  }
+  std::error_code ec;
+  fs::remove_all(path, ec);
+}
+
+vtkSmartPointer<vtkImageData> read_png(const fs::path& png) {
+  vtkNew<vtkPNGReader> reader;
+  reader->SetFileName(png.c_str());
+  reader->Update();
+  vtkSmartPointer<vtkImageData> image = reader->GetOutput();
+  return image;
+}
+
+std::array<int, 3> pixel(vtkImageData* image, double px, double py) {
+  auto* p = static_cast<unsigned char*>(
+      image->GetScalarPointer(static_cast<int>(std::floor(px)), static_cast<int>(std::floor(py)), 0));
+  return {p[0], p[1], p[2]};
+}
+
+int distance(const std::array<int, 3>& rgb, const double colour[3]) {
+  int d = 0;
+  for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(rgb[k] - static_cast<int>(std::lround(colour[k] * 255))));
+  return d;
+}
+
+long non_background(vtkImageData* image, int x0, int x1, int y0, int y1) {
+  long n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) n += distance(pixel(image, x, y), background_rgb.data()) > 2;
+  return n;
+}
+
+}  // namespace gransph::render::testing

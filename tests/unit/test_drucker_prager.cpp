@@ -1,0 +1,120 @@
+// Drucker–Prager: parameters, return mapping and tension cut on random stress states, the
+// plastic multiplier's consistency.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "material/diffusion.hpp"
+#include "material/drucker_prager.hpp"
+
+using namespace gransph;
+
+namespace {
+Tensor3 random_stress(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-scale, scale);
+  Tensor3 s;
+  s << u(rng), u(rng), 0, 0, u(rng), 0, 0, 0, u(rng);
+  s(1, 0) = s(0, 1);
+  s(0, 0) -= 0.5 * scale;  // mostly compressive, some tensile
+  return s;
+}
+}  // namespace
+
+TEST_CASE("Drucker–Prager parameters match REFERENCE.md", "[material]") {
+  CHECK(alpha_of_angle(19.8) == Approx(0.11081).margin(1e-5));
+  CHECK(alpha_of_angle(21.9) == Approx(0.12154).margin(1e-5));
+  CHECK(alpha_of_angle(25.0) == Approx(0.13686).margin(1e-5));
+  CHECK(alpha_of_angle(30.0) == Approx(0.16013).margin(1e-5));
+  CHECK(alpha_of_angle(35.0) == Approx(0.18150).margin(1e-5));
+  const auto m = DruckerPrager::from_parameters(5.84e6, 0.3, 30.0, 0.0, 0.0);
+  CHECK(m.G == Approx(2.246e6).epsilon(1e-3));
+  CHECK(m.K == Approx(5.84e6 / (3 * (1 - 0.6))).epsilon(1e-12));
+  CHECK(m.kappa == 0.0);
+}
+
+TEST_CASE("corrections leave every stress on or inside the cone, never in tension", "[material]") {
+  std::mt19937 rng(7);
+  for (double c : {0.0, 500.0}) {
+    const auto m = DruckerPrager::from_parameters(5.84e6, 0.3, 25.0, 5.0, c);
+    for (int k = 0; k < 20000; ++k) {
+      Tensor3 s = random_stress(rng, 1e4);
+      const Tensor3 before = s;
+      tension_crack(m, s);
+      const double dp = return_to_yield(m, s);
+      const Invariants v = invariants(s);
+      const double scale = 1e4;
+      // on or inside: f ≤ 0 (round-off margin), and I₁ at most the apex κ/α_φ
+      REQUIRE(yield_function(m, s) <= 1e-9 * scale);
+      REQUIRE(v.I1 <= m.kappa / m.alpha_phi + 1e-9 * scale);
+      REQUIRE(dp >= 0.0);
+      // shear components untouched by the tension cut; symmetric stays symmetric
+      REQUIRE((s - s.transpose()).norm() <= 1e-12 * scale);
+      if (yield_function(m, before) <= 0.0) REQUIRE((s - before).norm() == 0.0);  // inside: unchanged
+    }
+  }
+}
+
+TEST_CASE("return mapping scales the deviator only; tension cut shifts normal stresses only", "[material]") {
+  const auto m = DruckerPrager::from_parameters(1e6, 0.3, 30.0, 0.0, 0.0);
+  Tensor3 s = Tensor3::Zero();
+  s(0, 0) = -1000, s(1, 1) = -3000, s(2, 2) = -2000, s(0, 1) = 2000;
+  const Invariants before = invariants(s);
+  return_to_yield(m, s);
+  const Invariants after = invariants(s);
+  CHECK(after.I1 == Approx(before.I1));
+  CHECK(std::sqrt(after.J2) == Approx(-m.alpha_phi * before.I1));
+  CHECK((after.s / std::sqrt(after.J2) - before.s / std::sqrt(before.J2)).norm() < 1e-12);
+
+  Tensor3 t = Tensor3::Zero();
+  t(0, 0) = 500, t(1, 1) = -100, t(2, 2) = 200, t(0, 1) = 50;
+  tension_crack(m, t);
+  CHECK(t.trace() == Approx(0.0).margin(1e-9));  // c = 0: I₁ back to the apex, 0
+  CHECK(t(0, 1) == 50.0);
+  CHECK(t(0, 0) - t(1, 1) == Approx(600.0));
+}
+
+TEST_CASE("the plastic multiplier keeps a loading stress on the yield surface", "[material]") {
+  // On the cone, one explicit step with λ̇ of I&G 9 leaves f = O(Δt²); elastic and unloading
+  // steps have λ̇ = 0.
+  const auto m = DruckerPrager::from_parameters(5.84e6, 0.3, 30.0, 10.0, 0.0);
+  Tensor3 s = Tensor3::Zero();
+  s(0, 0) = s(1, 1) = s(2, 2) = -1e4;
+  s(0, 1) = s(1, 0) = 3.0 * m.alpha_phi * 1e4;  // √J₂ = τ = 3α_φ p: on the cone
+  REQUIRE(std::abs(yield_function(m, s)) < 1e-9 * 1e4);
+  Tensor3 rate = Tensor3::Zero();
+  rate(0, 1) = rate(1, 0) = 0.5;  // shear rate γ̇ = 1/s, loading
+  const double lambda = plastic_multiplier(m, s, rate);
+  CHECK(lambda > 0.0);
+  for (double dt : {1e-6, 1e-7}) {
+    const Tensor3 I = Tensor3::Identity();
+    const Invariants v = invariants(s);
+    const Tensor3 rate_sigma = m.lambda_e * rate.trace() * I + 2 * m.G * rate -
+                               lambda * (3 * m.K * m.alpha_psi * I + m.G / std::sqrt(v.J2) * v.s);
+    const Tensor3 next = s + dt * rate_sigma;
+    CHECK(std::abs(yield_function(m, next)) < 10.0 * (m.G * dt) * (m.G * dt) / 1e4 + 1e-9);
+  }
+  CHECK(plastic_multiplier(m, s, Tensor3(-rate)) == 0.0);  // unloading
+  Tensor3 inside = s;
+  inside(0, 1) = inside(1, 0) = 0.5 * s(0, 1);
+  CHECK(plastic_multiplier(m, inside, rate) == 0.0);  // elastic
+}
+
+TEST_CASE("diffusion coefficient: the options and the clip", "[material]") {
+  const auto m = DruckerPrager::from_parameters(5.84e6, 0.3, 30.0, 0.0, 0.0);
+  Tensor3 s = Tensor3::Zero();
+  s(0, 0) = s(1, 1) = s(2, 2) = -1000;
+  Tensor3 rate = Tensor3::Zero();
+  rate(0, 1) = rate(1, 0) = 5.0;  // |ε̇| = √(½ ε̇:ε̇) = 5
+  DiffusionParameters p{Diffusion::dp, 0.01, 100.0};
+  CHECK(diffusion_coefficient(p, m, s, rate, 3.0) == Approx(m.alpha_phi * 3000 / (2 * 5.0)));
+  p.model = Diffusion::mc;
+  CHECK(diffusion_coefficient(p, m, s, rate, 3.0) == Approx(1000 * 0.5 / (2 * 5.0)));
+  p.model = Diffusion::eta0;
+  CHECK(diffusion_coefficient(p, m, s, rate, 3.0) == 3.0);
+  p.model = Diffusion::none;
+  CHECK(diffusion_coefficient(p, m, s, rate, 3.0) == 0.0);
+  p.model = Diffusion::dp;
+  CHECK(diffusion_coefficient(p, m, s, Tensor3::Zero(), 3.0) == 100.0);  // at rest: η_max
+  CHECK(diffusion_coefficient(p, m, Tensor3::Zero(), rate, 3.0) == 0.01);  // no pressure: η_min
+}
