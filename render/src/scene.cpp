@@ -64,7 +64,7 @@ void style_text(vtkTextProperty* tp, double size_px) {
 
 // Colour-bar labels with as many decimals as the range needs (0.00 0.60 1.20 ..., 0 30 60 ...).
 std::string label_format(const FieldStyle& f) {
-  if (f.log) return "%-#.2g";
+  if (f.log) return "%.2g";  // 0.015 0.06 0.24 0.95 3.8 15
   const double step = (f.max - f.min) / 5;
   const int decimals = step > 0 ? std::clamp(1 - static_cast<int>(std::floor(std::log10(step))), 0, 6) : 2;
   return "%." + std::to_string(decimals) + "f";

@@ -8,18 +8,24 @@
 namespace gransph {
 
 namespace {
-// x of the last particle of the bulk (see front_position).
+// x of the last particle of the bulk: particles sorted along the bed split into runs wherever
+// two neighbours are more than `gap` apart; the bulk is the run holding the most particles
+// (ties: the one nearer the back wall), so detached particles ahead of it, and a few left
+// behind at the wall when the mass has slid away, do not count.
 double bulk_end(const Particles& p, double gap) {
   std::vector<double> xs(p.n_material);
   for (std::size_t a = 0; a < p.n_material; ++a) xs[a] = p.x[a].x();
   std::sort(xs.begin(), xs.end());
   if (xs.empty()) return 0.0;
-  double end = xs.front();
-  for (std::size_t k = 1; k < xs.size(); ++k) {
-    if (xs[k] - xs[k - 1] > gap) break;
-    end = xs[k];
+  std::size_t best_count = 0, run_start = 0;
+  double best_end = xs.front();
+  for (std::size_t k = 1; k <= xs.size(); ++k) {
+    if (k == xs.size() || xs[k] - xs[k - 1] > gap) {
+      if (k - run_start > best_count) best_count = k - run_start, best_end = xs[k - 1];
+      run_start = k;
+    }
   }
-  return end;
+  return best_end;
 }
 }  // namespace
 

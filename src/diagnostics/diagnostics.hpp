@@ -13,9 +13,9 @@ struct FrameDiagnostics {
   double rms_speed = 0;  // for the at-rest test
 };
 
-// The front: the farthest material particle still connected to the bulk, walking along the bed
-// from the back wall and stopping at the first gap wider than `gap` (particles beyond it have
-// left the bulk). Returned as the particle's outer edge, x + Δx/2.
+// The front: the farthest material particle of the bulk — the largest group of particles along
+// the bed with no gap wider than `gap` between neighbours (particles beyond such a gap have left
+// the bulk). Returned as the particle's outer edge, x + Δx/2.
 double front_position(const Particles& p, double dx, double gap);
 
 // `initial_front` is the front at t = 0; kinetic energy per unit thickness (J/m in 2D).

@@ -1,0 +1,52 @@
+// Front position, runout, heights and deposit profile on particle sets with known answers.
+#include <catch2/catch.hpp>
+
+#include "diagnostics/diagnostics.hpp"
+
+using namespace gransph;
+
+namespace {
+Particles block(int nx, int ny, double dx, double x_offset = 0.0) {
+  Particles p;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      p.add(Vec(x_offset + (i + 0.5) * dx, (j + 0.5) * dx), 1.0, 1.0, Tensor3::Zero(), Kind::material);
+  return p;
+}
+}  // namespace
+
+TEST_CASE("front, heights and profile of a block", "[diagnostics]") {
+  const double dx = 0.01, gap = 0.024;
+  Particles p = block(20, 10, dx);  // 0.2 × 0.1
+  CHECK(front_position(p, dx, gap) == Approx(0.2));
+  const FrameDiagnostics d = measure(p, 0.5, dx, gap, 0.2);
+  CHECK(d.runout == Approx(0.0).margin(1e-15));
+  CHECK(d.max_height == Approx(0.1));
+  CHECK(d.kinetic_energy == 0.0);
+  const auto profile = deposit_profile(p, dx, gap);
+  REQUIRE(profile.size() >= 20);
+  for (int k = 0; k < 20; ++k) CHECK(profile[k].height == Approx(0.1));
+}
+
+TEST_CASE("particles that left the bulk do not count for the front", "[diagnostics]") {
+  const double dx = 0.01, gap = 0.024;
+  Particles p = block(20, 10, dx);
+  p.add(Vec(0.25, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);  // 5 cm ahead: detached
+  p.add(Vec(0.215, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material); // 2 cm ahead: still in
+  CHECK(front_position(p, dx, gap) == Approx(0.215 + 0.005));
+  // A mass that slid away from the back wall, leaving a few particles there: the bulk is the
+  // larger group.
+  Particles q = block(20, 5, dx, 0.5);
+  q.add(Vec(0.005, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);
+  CHECK(front_position(q, dx, gap) == Approx(0.7));
+}
+
+TEST_CASE("kinetic energy and speeds", "[diagnostics]") {
+  Particles p = block(2, 1, 0.01);
+  p.mass = {2.0, 2.0};
+  p.u[0] = Vec(3.0, 4.0);
+  const FrameDiagnostics d = measure(p, 0.0, 0.01, 0.024, 0.02);
+  CHECK(d.kinetic_energy == Approx(0.5 * 2.0 * 25.0));
+  CHECK(d.max_speed == Approx(5.0));
+  CHECK(d.rms_speed == Approx(std::sqrt(25.0 / 2.0)));
+}
