@@ -1,6 +1,8 @@
 #include "particles/particles.hpp"
 
+#include <algorithm>
 #include <cassert>
+#include <type_traits>
 
 #include "core/error.hpp"
 
@@ -29,37 +31,43 @@ void Particles::add(const Vec& pos, double m, double density, const Tensor3& str
 }
 
 namespace {
+// Permute v through a scratch buffer of doubles (every field is an array of doubles or of 8-byte
+// integers; operator new aligns the buffer for Eigen's fixed-size vectors).
 template <class T>
-void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
-  scratch.resize(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
-  std::copy(scratch.begin(), scratch.end(), v.begin());
-}
-template <class T>
-void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
-  std::vector<T> scratch;
-  permute(v, order, scratch);
+void permute(std::vector<T>& v, const std::uint32_t* order, std::size_t n, std::vector<double>& scratch) {
+  static_assert(sizeof(T) % sizeof(double) == 0 && alignof(T) <= 16);
+  const std::size_t words = n * (sizeof(T) / sizeof(double));
+  if (scratch.size() < words) scratch.resize(words);
+  T* tmp = reinterpret_cast<T*>(scratch.data());
+  for (std::size_t k = 0; k < n; ++k) tmp[k] = v[order[k]];
+  std::copy(tmp, tmp + n, v.begin());
 }
 }  // namespace
 
 void Particles::reorder(const std::vector<std::uint32_t>& order) {
+  std::vector<double> scratch;
+  reorder(order, scratch);
+}
+
+void Particles::reorder(const std::vector<std::uint32_t>& order, std::vector<double>& scratch) {
   assert(order.size() == size());
   for (std::size_t k = 0; k < order.size(); ++k)
     if ((k < n_material) != (order[k] < n_material))
       throw Error("internal: reorder would mix material and boundary particles");
-  permute(x, order);
-  permute(u, order);
-  permute(mass, order);
-  permute(rho, order);
-  permute(sigma, order);
-  permute(id, order);
-  permute(normal, order);
-  const std::vector<std::uint32_t> material_order(order.begin(), order.begin() + n_material);
-  permute(x0, material_order);
-  permute(a, material_order);
-  permute(plastic_strain, material_order);
-  permute(eta, material_order);
-  permute(strain_rate_norm, material_order);
+  const std::size_t n = order.size();
+  permute(x, order.data(), n, scratch);
+  permute(u, order.data(), n, scratch);
+  permute(mass, order.data(), n, scratch);
+  permute(rho, order.data(), n, scratch);
+  permute(sigma, order.data(), n, scratch);
+  permute(id, order.data(), n, scratch);
+  permute(normal, order.data(), n, scratch);
+  // The permutation maps the material range onto itself: its first n_material entries.
+  permute(x0, order.data(), n_material, scratch);
+  permute(a, order.data(), n_material, scratch);
+  permute(plastic_strain, order.data(), n_material, scratch);
+  permute(eta, order.data(), n_material, scratch);
+  permute(strain_rate_norm, order.data(), n_material, scratch);
 }
 
 }  // namespace gransph

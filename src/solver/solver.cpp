@@ -46,13 +46,14 @@ Solver::Solver(const Case& c)
       summation_density_(c.density_update == "summation") {
   if (setup_ == Setup::simple_shear) gravity_.setZero();
   drho_dt_.assign(p_.n_material, 0.0);
+  nbr_.set_skin(neighbour_skin_ratio * kernel_.support());
   // Cell order from the start: boundary particles never move, so they stay sorted.
-  build_neighbours();
-  std::vector<std::uint32_t> order;
+  nbr_.sort_into_cells(p_.x, kernel_);
+  std::vector<std::uint32_t>& order = order_;
   order.reserve(p_.size());
   for (auto i : nbr_.cell_order()) if (i < p_.n_material) order.push_back(i);
   for (auto i : nbr_.cell_order()) if (i >= p_.n_material) order.push_back(i);
-  p_.reorder(order);
+  p_.reorder(order, reorder_scratch_);
   build_neighbours();
   // The initial state: at rest, η from a zero strain rate (the upper clip), accelerations of σ⁰.
   for (std::size_t a = 0; a < p_.n_material; ++a)
@@ -68,7 +69,12 @@ Solver::Solver(const Case& c)
 
 void Solver::build_neighbours() {
   Stopwatch sw{timers_.neighbours};
-  nbr_.build(p_.x, p_.n_material, kernel_);
+  nbr_.update(p_.x, p_.n_material, kernel_, true);
+}
+
+void Solver::update_neighbours() {
+  Stopwatch sw{timers_.neighbours};
+  nbr_.update(p_.x, p_.n_material, kernel_);
 }
 
 double Solver::stable_dt() const {
@@ -95,7 +101,7 @@ void Solver::step(double dt) {
 #pragma omp parallel for
       for (std::size_t i = 0; i < p_.size(); ++i) p_.x[i] += dt * p_.u[i];
     }
-    build_neighbours();
+    update_neighbours();
     prescribe_shear_velocity();
     stress_update(dt);
   } else {
@@ -111,15 +117,21 @@ void Solver::step(double dt) {
     check_domain();
     const int every = case_data_.reorder_interval;
     if (every > 0 && steps_ > 0 && steps_ % every == 0) {
-      // Keep material particles in cell order for cache locality (boundary already is).
-      build_neighbours();
-      std::vector<std::uint32_t> order;
-      order.reserve(p_.size());
+      // Keep material particles in cell order for cache locality (boundary already is). The
+      // order is a function of the positions only; the list is rebuilt for the new indices.
+      {
+        Stopwatch sw{timers_.neighbours};
+        nbr_.sort_into_cells(p_.x, kernel_);
+      }
+      std::vector<std::uint32_t>& order = order_;  // kept: no allocation in the step loop
+      order.clear();
       for (auto i : nbr_.cell_order()) if (i < n) order.push_back(i);
       for (std::size_t i = n; i < p_.size(); ++i) order.push_back(static_cast<std::uint32_t>(i));
-      p_.reorder(order);
+      p_.reorder(order, reorder_scratch_);
+      build_neighbours();
+    } else {
+      update_neighbours();
     }
-    build_neighbours();
     boundary_velocity();
     stress_update(dt);
     boundary_stress();
@@ -153,7 +165,7 @@ void Solver::boundary_velocity() {
     double wsum = 0.0;
     for (auto q = nbr_.begin(d); q < nbr_.end(d); ++q) {
       const auto b = nbr_.j(q);
-      const double w = kernel_.W((p_.x[d] - p_.x[b]).norm());
+      const double w = nbr_.W(q);
       sum += w * p_.u[b];
       wsum += w;
     }
@@ -178,6 +190,11 @@ void Solver::stress_update(double dt) {
   const bool moving_walls = setup_ == Setup::simple_shear;
   const bool summation = summation_density_;
   const double W0 = kernel_.W(0.0);
+  // V_b = m_b/ρ_b of every particle, read by all its neighbours.
+  volume_.resize(p_.size());
+  auto& volume = volume_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p_.size(); ++i) volume[i] = p_.mass[i] / p_.rho[i];
   // Velocity gradient (∇u)_a = Σ_b V_b (u_b − u_a) ⊗ ∇_a W_ab and Dρ_a/Dt = Σ_b m_b u_ab·∇_a W_ab;
   // then the stress update of each particle on its own.
 #pragma omp parallel for schedule(static)
@@ -190,7 +207,7 @@ void Solver::stress_update(double dt) {
       const Vec x_ab = xa - p_.x[b];
       const Vec gradW = nbr_.F(q) * x_ab;
       const Vec du = p_.u[b] - ua;
-      const double V_b = p_.mass[b] / p_.rho[b];
+      const double V_b = volume[b];
       grad_u.noalias() += V_b * du * gradW.transpose();
       A.noalias() -= V_b * x_ab * gradW.transpose();
       // Continuity sees the wall's own velocity (at rest), not the mirrored dummy velocity
@@ -251,7 +268,7 @@ void Solver::boundary_stress() {
     for (auto q = nbr_.begin(d); q < nbr_.end(d); ++q) {
       const auto b = nbr_.j(q);
       const Vec x_db = p_.x[d] - p_.x[b];
-      const double w = kernel_.W(x_db.norm());
+      const double w = nbr_.W(q);
       sum += w * p_.sigma[b];
       head += w * p_.rho[b] * g.dot(x_db);
       wsum += w;

@@ -18,6 +18,13 @@ namespace gransph {
 enum class BedCondition { no_slip, free_slip, friction };
 enum class Setup { collapse, simple_shear };
 
+// The integrator state besides the particles: with the Particles arrays (in their current order)
+// it is all a Solver needs to continue bit-identically (checkpoint/restart, solver_state.cpp).
+struct SolverState {
+  double time = 0.0, last_dt = 0.0;
+  long steps = 0;
+};
+
 // Wall-clock seconds spent per phase, summed over steps.
 struct PhaseTimes {
   double neighbours = 0, boundary = 0, stress = 0, forces = 0, integration = 0;
@@ -45,9 +52,19 @@ class Solver {
   Vec gravity() const { return gravity_; }
   const PhaseTimes& timers() const { return timers_; }
   std::size_t neighbour_pairs() const { return nbr_.pairs(); }
+  double last_dt() const { return last_dt_; }
+
+  // Checkpoint/restart (solver_state.cpp): the integrator state, and continuing from a saved
+  // state and particles (which must come from a Solver of the same case; checked for shape).
+  SolverState state() const;
+  void restore(const SolverState& s, Particles particles);
 
  private:
+  // Fresh build of the neighbour list (after a reorder or a change of the particle arrays).
   void build_neighbours();
+  // The neighbour list for the current positions (Verlet skin: rebuilt only when needed).
+  void update_neighbours();
+  static constexpr double neighbour_skin_ratio = 0.1;  // skin / kernel support
   void prescribe_shear_velocity();
   void boundary_velocity();
   void stress_update(double dt);
@@ -71,6 +88,9 @@ class Solver {
   long steps_ = 0;
   std::vector<double> drho_dt_;
   std::vector<Mat> s_rho2_;  // in-plane σ/ρ² per particle, scratch of accelerations()
+  std::vector<double> volume_;           // m/ρ per particle, scratch of stress_update()
+  std::vector<std::uint32_t> order_;     // scratch of the periodic reorder
+  std::vector<double> reorder_scratch_;  // scratch of Particles::reorder
   PhaseTimes timers_;
 };
 

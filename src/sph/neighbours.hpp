@@ -1,10 +1,18 @@
 #pragma once
-// Cell-linked-list neighbour search (METHOD.md §2): cells of the kernel support, rebuilt every
-// step, then one compact neighbour list per particle (CSR) holding the neighbour index and the
-// kernel gradient factor (dW/dr)/r, reused by every pair loop of the step.
+// Neighbour search (METHOD.md §2) as a Verlet list over a cell-linked list.
+//
+// A build sorts the particles into cells of the search radius 2h + skin and lists, for each
+// particle, every candidate within that radius, in ascending index. Each step `update` then
+// filters the candidates by the current positions into the in-support list (|x_ab| < 2h, the
+// same test a fresh build would make) with the kernel gradient factor F = (dW/dr)/r and W of each
+// pair (or, with `update`, W for a boundary particle: see below); it rebuilds the candidates first when some particle moved ≥ skin/2 since the last build
+// (then no pair can have entered the support unseen), when the particle count changed, or when
+// asked to. So the in-support list and its order (ascending neighbour index) are a function of
+// the current positions only, whenever the candidates were built: a run restarted from a
+// checkpoint with a fresh build sums exactly as an uninterrupted one.
 // Particles [0, n_material) are material, the rest boundary. A material particle lists every
-// neighbour; a boundary particle lists only material ones (all its sums need). Lists are built by
-// each particle gathering in a fixed cell order, so they are the same for any thread count.
+// neighbour; a boundary particle lists only material ones (all its sums need). Every pass is a
+// per-particle gather: the lists are the same for any thread count.
 #include <cstdint>
 #include <vector>
 
@@ -15,23 +23,53 @@ namespace gransph {
 
 class NeighbourList {
  public:
+  // Skin added to the search radius (m); 0 (default) rebuilds every update.
+  void set_skin(double skin) { skin_ = skin; }
+  double skin() const { return skin_; }
+
+  // Fresh build of the candidates from x, then the in-support list.
   void build(const std::vector<Vec>& x, std::size_t n_material, const Kernel& kernel);
+  // The in-support list for the current x, rebuilding the candidates if needed (see above).
+  // Stores F for material particles and W for boundary ones (W(p), not F(p)): each needs only
+  // that. `rebuild` forces a fresh build of the candidates. Returns whether it rebuilt.
+  bool update(const std::vector<Vec>& x, std::size_t n_material, const Kernel& kernel, bool rebuild = false);
+  // Sort the particles into cells of the search radius only (no lists): for reordering.
+  void sort_into_cells(const std::vector<Vec>& x, const Kernel& kernel);
 
   std::uint32_t begin(std::size_t i) const { return offset_[i]; }
-  std::uint32_t end(std::size_t i) const { return offset_[i + 1]; }
+  std::uint32_t end(std::size_t i) const { return end_[i]; }
   std::uint32_t j(std::uint32_t p) const { return j_[p]; }
-  double F(std::uint32_t p) const { return F_[p]; }  // (dW/dr)/r of pair p
-  std::size_t pairs() const { return j_.size(); }
+  // (dW/dr)/r of pair p; after `update`, for material particles only
+  double F(std::uint32_t p) const { return value_[p]; }
+  // W of pair p, after `update`, for boundary particles only
+  double W(std::uint32_t p) const { return value_[p]; }
+  std::size_t pairs() const { return pairs_; }       // in-support pairs
+  std::size_t candidates() const { return candidate_.size(); }
+  long builds() const { return builds_; }
 
-  // Cell of each particle from the last build, and the particles sorted by cell: for reordering.
+  // The particles sorted by cell (stable: ascending index within a cell) from the last build or
+  // sort_into_cells: for reordering.
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
 
+  // Memory held per candidate pair and per particle (for the benchmark's accounting).
+  static constexpr std::size_t bytes_per_pair = 2 * sizeof(std::uint32_t) + sizeof(double);
+  static constexpr std::size_t bytes_per_particle = 5 * sizeof(std::uint32_t) + sizeof(Vec);
+
  private:
-  std::vector<std::uint32_t> offset_, j_;
-  std::vector<double> F_;
+  void sort_cells(const std::vector<Vec>& x, double cell);
+  void build_candidates(const std::vector<Vec>& x, std::size_t n_material, double radius);
+  void refresh(const std::vector<Vec>& x, const Kernel& kernel, bool boundary_W);
+
+  double skin_ = 0.0;
+  long builds_ = 0;
+  std::size_t n_material_ = 0, pairs_ = 0;
+  // candidates (CSR) and the in-support list, stored in the candidates' slots
+  std::vector<std::uint32_t> offset_, candidate_, end_, j_;
+  std::vector<double> value_;  // F, or W for boundary particles after `update`
+  std::vector<Vec> x_build_;  // positions at the last build
   // cell list
-  std::vector<std::uint32_t> cell_of_, cell_start_, sorted_;
-  std::vector<std::uint32_t> count_;
+  std::size_t nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> cell_of_, cell_start_, sorted_, fill_;
 };
 
 }  // namespace gransph

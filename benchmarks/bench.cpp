@@ -1,0 +1,307 @@
+// gransph_bench: the Bui et al. (2008) column collapse at several particle spacings, each for a
+// fixed number of steps with 1 and 2 threads; prints a table and writes results.json.
+// Each (size, threads) run is a child process of its own (the same executable, `--child`), so
+// its peak resident memory (getrusage ru_maxrss) belongs to that run alone.
+// See benchmarks/README.md.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include "case/case.hpp"
+#include "io/vtu_writer.hpp"
+#include "solver/solver.hpp"
+
+#ifndef GRANSPH_SOURCE_DIR
+#define GRANSPH_SOURCE_DIR "."
+#endif
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace gransph;
+
+namespace {
+
+long max_rss_kb() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  return r.ru_maxrss;  // kilobytes on Linux
+}
+
+template <class T>
+std::size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+std::size_t particle_bytes(const Particles& p) {
+  return bytes(p.x) + bytes(p.u) + bytes(p.mass) + bytes(p.rho) + bytes(p.sigma) + bytes(p.id) + bytes(p.normal) +
+         bytes(p.x0) + bytes(p.a) + bytes(p.plastic_strain) + bytes(p.eta) + bytes(p.strain_rate_norm);
+}
+
+struct ChildArgs {
+  std::string case_file;
+  double spacing = 0.002, warmup_time = 0.0;
+  long steps = 100, warmup = 10;
+  int threads = 1;
+};
+
+// The timed steps, out of line so callgrind can collect only them
+// (valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*timed_steps*').
+__attribute__((noinline)) void timed_steps(Solver& s, long steps) {
+  for (long k = 0; k < steps; ++k) s.step(s.stable_dt());
+}
+
+int run_child(const ChildArgs& a) {
+  omp_set_num_threads(a.threads);
+  const Case c = load_case(a.case_file, {{"numerics.particle_spacing", fmt::format("{}", a.spacing)}});
+  const long rss0 = max_rss_kb();
+  Solver s(c);
+  // Untimed: advance to the warm-up time (a flowing state), then a few steps (first touch, caches).
+  while (s.time() < a.warmup_time) s.step(s.stable_dt());
+  for (long k = 0; k < a.warmup; ++k) s.step(s.stable_dt());
+  const PhaseTimes t0 = s.timers();
+  const double sim0 = s.time();
+  const double w0 = omp_get_wtime();
+  timed_steps(s, a.steps);
+  const double wall = omp_get_wtime() - w0;
+  const PhaseTimes t1 = s.timers();
+  const double sim = s.time() - sim0;
+  const long rss1 = max_rss_kb();
+
+  // One output frame of the state, timed.
+  const Particles& p = s.particles();
+  const fs::path vtu = fs::temp_directory_path() / fmt::format("gransph_bench_{}.vtu", ::getpid());
+  const double v0 = omp_get_wtime();
+  write_vtu(vtu, p, {s.time(), c.particle_spacing, c.inclination});
+  const double vtu_seconds = omp_get_wtime() - v0;
+  std::error_code ec;
+  fs::remove(vtu, ec);
+
+  const double n = static_cast<double>(p.n_material), ps = n * static_cast<double>(a.steps);
+  const double steps_per_sim_second = a.steps / sim;
+  const double wall_per_interval = c.output_interval * steps_per_sim_second * (wall / a.steps);
+  const double ns = 1e9 / ps;
+  json j;
+  j["spacing"] = a.spacing;
+  j["threads"] = a.threads;
+  j["material_particles"] = p.n_material;
+  j["boundary_particles"] = p.n_boundary();
+  j["neighbour_pairs"] = s.neighbour_pairs();
+  j["warmup_time"] = a.warmup_time;
+  j["start_time"] = sim0;
+  j["steps"] = a.steps;
+  j["simulated_time"] = sim;
+  j["wall_seconds"] = wall;
+  j["particle_steps_per_second"] = ps / wall;
+  j["ns_per_particle_step"] = {
+      {"neighbours", (t1.neighbours - t0.neighbours) * ns},
+      {"boundary", (t1.boundary - t0.boundary) * ns},
+      {"stress", (t1.stress - t0.stress) * ns},
+      {"forces", (t1.forces - t0.forces) * ns},
+      {"integration", (t1.integration - t0.integration) * ns},
+      {"other", (wall - (t1.total() - t0.total())) * ns},
+      {"total", wall * ns},
+  };
+  j["output"] = {{"vtu_seconds", vtu_seconds},
+                 {"output_interval", c.output_interval},
+                 {"steps_per_simulated_second", steps_per_sim_second},
+                 {"share_of_wall", vtu_seconds / (vtu_seconds + wall_per_interval)}};
+  const double N = static_cast<double>(p.size());
+  j["memory"] = {
+      {"peak_rss_growth_bytes_per_particle", (rss1 - rss0) * 1024.0 / N},
+      {"peak_rss_growth_bytes_per_material_particle", (rss1 - rss0) * 1024.0 / n},
+      {"arrays_bytes_per_particle",
+       (particle_bytes(p) + s.neighbour_pairs() * NeighbourList::bytes_per_pair +
+        p.size() * NeighbourList::bytes_per_particle) / N},
+  };
+  std::cout << j.dump() << std::endl;
+  return 0;
+}
+
+struct Size {
+  double spacing;
+  long steps;
+  double warmup_time;
+  std::string label;
+};
+
+bool finite_tree(const json& j) {
+  if (j.is_number()) return std::isfinite(j.get<double>());
+  if (j.is_object() || j.is_array())
+    for (const auto& v : j)
+      if (!finite_tree(v)) return false;
+  return true;
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("gransph_bench") : p.string();
+}
+
+json run_one(const std::string& exe, const std::string& case_file, const Size& s, long warmup, int threads) {
+  const std::string cmd = fmt::format("'{}' --child --case '{}' --spacing {} --steps {} --warmup {} --warmup-time {} --threads {}",
+                                      exe, case_file, s.spacing, s.steps, warmup, s.warmup_time, threads);
+  FILE* f = ::popen(cmd.c_str(), "r");
+  if (!f) throw std::runtime_error("cannot start " + cmd);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, f)) out += buf;
+  const int rc = ::pclose(f);
+  if (rc != 0) throw std::runtime_error("benchmark run failed (" + std::to_string(rc) + "): " + cmd);
+  json j = json::parse(out);
+  j["label"] = s.label;
+  return j;
+}
+
+void usage() {
+  std::puts(
+      "gransph_bench [--quick] [--case FILE] [--out FILE] [--sizes S1,S2,...] [--steps N1,N2,...]\n"
+      "              [--threads T1,T2,...] [--no-flowing]\n"
+      "  Column collapse (Bui et al. 2008) at particle spacings 0.002, 0.001, 0.0005, 0.00025 m\n"
+      "  (about 5k, 20k, 80k, 320k material particles) with 1 and 2 threads, plus the 5k case timed\n"
+      "  from a flowing state (t = 0.1 s). Writes a table to stdout and JSON to --out\n"
+      "  (default benchmarks/results.json in the source tree). --quick: a smoke run, seconds.");
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    ChildArgs child;
+    child.case_file = std::string(GRANSPH_SOURCE_DIR) + "/cases/column_collapse_bui2008.toml";
+    bool is_child = false, quick = false, flowing = true;
+    std::string out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json";
+    std::vector<std::string> sizes_arg, steps_arg, threads_arg;
+    for (std::size_t k = 0; k < args.size(); ++k) {
+      const std::string& a = args[k];
+      auto next = [&]() -> std::string {
+        if (k + 1 >= args.size()) throw std::runtime_error(a + " needs a value");
+        return args[++k];
+      };
+      if (a == "--child") is_child = true;
+      else if (a == "--quick") quick = true;
+      else if (a == "--no-flowing") flowing = false;
+      else if (a == "--case") child.case_file = next();
+      else if (a == "--out") out = next();
+      else if (a == "--spacing") child.spacing = std::stod(next());
+      else if (a == "--steps" && is_child) child.steps = std::stol(next());
+      else if (a == "--steps") steps_arg = split(next());
+      else if (a == "--warmup") child.warmup = std::stol(next());
+      else if (a == "--warmup-time") child.warmup_time = std::stod(next());
+      else if (a == "--threads" && is_child) child.threads = std::stoi(next());
+      else if (a == "--threads") threads_arg = split(next());
+      else if (a == "--sizes") sizes_arg = split(next());
+      else if (a == "-h" || a == "--help") {
+        usage();
+        return 0;
+      } else {
+        throw std::runtime_error("unknown argument " + a + " (see --help)");
+      }
+    }
+    if (is_child) return run_child(child);
+
+    std::vector<Size> sizes;
+    long warmup = 20;
+    if (quick) {
+      sizes = {{0.004, 5, 0.0, "quick"}};
+      warmup = 2;
+      flowing = false;
+    } else {
+      sizes = {{0.002, 1000, 0.0, "5k"}, {0.001, 400, 0.0, "20k"}, {0.0005, 160, 0.0, "80k"},
+               {0.00025, 60, 0.0, "320k"}};
+    }
+    if (!sizes_arg.empty()) {
+      sizes.clear();
+      for (const auto& s : sizes_arg) sizes.push_back({std::stod(s), 100, 0.0, s});
+    }
+    if (!steps_arg.empty()) {
+      if (steps_arg.size() != sizes.size()) throw std::runtime_error("--steps needs one count per size");
+      for (std::size_t k = 0; k < sizes.size(); ++k) sizes[k].steps = std::stol(steps_arg[k]);
+    }
+    if (flowing) sizes.push_back({0.002, 1000, 0.1, "5k flowing"});
+    std::vector<int> threads = {1, 2};
+    if (!threads_arg.empty()) {
+      threads.clear();
+      for (const auto& t : threads_arg) threads.push_back(std::stoi(t));
+    }
+
+    const std::string exe = self_exe();
+    json results = json::array();
+    bool ok = true;
+    std::printf("%-11s %8s %3s %6s %11s | %7s %7s %7s %7s %7s %7s %7s | %6s %6s | %6s\n", "case", "N_mat", "thr",
+                "steps", "p-steps/s", "nbr", "bnd", "stress", "forces", "integr", "other", "total", "B/p", "B/p",
+                "output");
+    std::printf("%-11s %8s %3s %6s %11s | %55s | %6s %6s | %6s\n", "", "", "", "", "",
+                "ns per particle-step", "rss", "arrays", "share");
+    json doc;
+    doc["benchmark"] = "gransph_bench";
+    doc["case"] = child.case_file;
+    doc["quick"] = quick;
+    doc["omp_num_procs"] = omp_get_num_procs();
+    doc["memory_note"] =
+        "peak_rss_growth: getrusage ru_maxrss after the timed steps minus before the solver was built, per particle "
+        "(material + boundary) and per material particle; arrays: capacity of the Particles arrays plus the "
+        "neighbour list (candidate pairs x bytes per pair + per-particle index arrays), per particle";
+    // Rewritten after every run, so an interrupted benchmark keeps what it measured.
+    auto write = [&] {
+      doc["runs"] = results;
+      std::ofstream(out) << doc.dump(2) << "\n";
+    };
+    for (const Size& s : sizes) {
+      double rate1 = 0.0;
+      for (int t : threads) {
+        json r = run_one(exe, child.case_file, s, warmup, t);
+        const double rate = r["particle_steps_per_second"].get<double>();
+        if (t == 1) rate1 = rate;
+        if (t != 1 && rate1 > 0.0) r["speedup_vs_1_thread"] = rate / rate1;
+        const auto& ns = r["ns_per_particle_step"];
+        std::printf("%-11s %8zu %3d %6ld %11.4g | %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f %7.1f | %6.0f %6.0f | %5.2f%%",
+                    s.label.c_str(), r["material_particles"].get<std::size_t>(), t, s.steps, rate,
+                    ns["neighbours"].get<double>(), ns["boundary"].get<double>(), ns["stress"].get<double>(),
+                    ns["forces"].get<double>(), ns["integration"].get<double>(), ns["other"].get<double>(),
+                    ns["total"].get<double>(),
+                    r["memory"]["peak_rss_growth_bytes_per_material_particle"].get<double>(),
+                    r["memory"]["arrays_bytes_per_particle"].get<double>(),
+                    100.0 * r["output"]["share_of_wall"].get<double>());
+        if (r.contains("speedup_vs_1_thread")) std::printf("  speed-up %.2f", r["speedup_vs_1_thread"].get<double>());
+        std::printf("\n");
+        std::fflush(stdout);
+        ok = ok && finite_tree(r) && rate > 0.0 && ns["total"].get<double>() > 0.0;
+        results.push_back(r);
+        write();
+      }
+    }
+    std::printf("wrote %s\n", out.c_str());
+    if (!ok) {
+      std::fprintf(stderr, "gransph_bench: a figure is missing or not finite\n");
+      return 1;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gransph_bench: %s\n", e.what());
+    return 1;
+  }
+}
