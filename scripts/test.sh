@@ -1,9 +1,26 @@
 #!/usr/bin/env bash
 # Set up (packages + build), then run the default test suite (everything but the long
 # validation runs, label `validation`). Extra arguments go to ctest.
+#   scripts/test.sh --sanitize [ctest args]: instead, build build-asan (AddressSanitizer +
+#   UndefinedBehaviorSanitizer, no renderer; GRANSPH_ASAN_BUILD=DIR to build elsewhere) and run the
+#   unit (with cli) and robustness tests.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+if [ "${1:-}" = "--sanitize" ]; then
+  shift
+  # Run after scripts/setup.sh (as .ci/run does): the packages are there.
+  build=${GRANSPH_ASAN_BUILD:-"$here/build-asan"}
+  cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANSPH_SANITIZE=ON -DGRANSPH_RENDER=OFF > /dev/null
+  cmake --build "$build" -j "$(nproc)"
+  cd "$build"
+  export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
+  export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  # unit + cli + robustness: a few minutes on 2 cores. The verification runs take ~20 min under the
+  # sanitizers; GRANSPH_ASAN_LABELS='unit|robustness|verification' adds them.
+  ctest --output-on-failure -L "${GRANSPH_ASAN_LABELS:-unit|robustness}" -j 2 --timeout 900 "$@"
+  exit
+fi
 "$here/scripts/setup.sh"
 cd "$here/build"
 unset DISPLAY
-ctest --output-on-failure -LE validation -j 2 "$@"
+ctest --output-on-failure -LE validation "$@"

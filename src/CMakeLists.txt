@@ -9,6 +9,8 @@ add_library(gransph_solver STATIC
   case/geometry.cpp
   solver/solver.cpp
   solver/run.cpp
+  solver/solver_state.cpp
+  io/checkpoint.cpp
   diagnostics/diagnostics.cpp
   io/atomic_file.cpp
   io/vtu_writer.cpp
@@ -23,7 +25,7 @@ target_compile_options(gransph_solver PRIVATE $<$<CONFIG:Release>:-O3>)
 
 add_executable(gransph cli/main.cpp)
 target_link_libraries(gransph PRIVATE gransph_solver CLI11::CLI11)
-if(TARGET gransph_render)
-  target_link_libraries(gransph PRIVATE gransph_render)
+if(TARGET gransph_render AND TARGET gransph_report)
+  target_link_libraries(gransph PRIVATE gransph_render gransph_report)
   target_compile_definitions(gransph PRIVATE GRANSPH_HAVE_RENDER)
 endif()

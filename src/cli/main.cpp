@@ -11,6 +11,7 @@
 
 #ifdef GRANSPH_HAVE_RENDER
 #include "gransph/render/render.hpp"
+#include "gransph/render/report.hpp"
 #endif
 
 namespace {
@@ -43,8 +44,13 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "override a case key: section.key=value (repeatable)");
   run->add_flag("--quiet", run_opts.quiet, "no progress line");
   run->add_flag("--overwrite", run_opts.overwrite, "replace the output of an earlier run in the output folder");
+  std::string restart_dir;
+  run->add_option("--restart", restart_dir,
+                  "continue the run in this output folder from its newest valid checkpoint (same case and --set; "
+                  "case.end_time may be raised)");
 #ifdef GRANSPH_HAVE_RENDER
-  run->add_flag("--render", render_after, "render the PNG sequences (plastic strain and speed) after the run");
+  run->add_flag("--render", render_after,
+                "render the PNG sequences (plastic strain on a log scale, and speed) and their mp4s after the run");
 #endif
 
   auto* check = app.add_subcommand("check", "validate a case and print it resolved (every key and default)");
@@ -59,6 +65,9 @@ int main(int argc, char** argv) {
   gransph::render::Options render_opts;
   auto* render = app.add_subcommand("render", "render a run's frames to PNG sequences (off-screen, no X server)");
   gransph::render::add_options(*render, render_opts);
+  gransph::render::ReportOptions report_opts;
+  auto* report = app.add_subcommand("report", "plots (PNG) and report.md of verification/validation runs against references");
+  gransph::render::add_report_options(*report, report_opts);
 #endif
 
   CLI11_PARSE(app, argc, argv);
@@ -71,7 +80,12 @@ int main(int argc, char** argv) {
           section = k.section;
           std::cout << fmt::format("\n### [{}]\n\n| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n", section);
         }
-        std::cout << fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.key, k.type, k.unit, k.default_value, k.allowed, k.doc);
+        auto cell = [](std::string t) {  // a '|' inside a cell would end it
+          for (std::size_t at = 0; (at = t.find('|', at)) != std::string::npos; at += 2) t.insert(at, "\\");
+          return t;
+        };
+        std::cout << fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.key, k.type, k.unit, cell(k.default_value),
+                                 cell(k.allowed), cell(k.doc));
       }
       return 0;
     }
@@ -88,9 +102,24 @@ int main(int argc, char** argv) {
     }
     if (*run) {
       const gransph::Case c = gransph::load_case(case_file, parse_overrides(sets));
+      if (!restart_dir.empty()) {
+        if (!out_dir.empty() && out_dir != restart_dir)
+          throw gransph::Error("--restart " + restart_dir + " and --out " + out_dir + " name different folders; give one");
+        if (run_opts.overwrite) throw gransph::Error("--restart continues a run and --overwrite replaces it; give one");
+        out_dir = restart_dir;
+        run_opts.restart = true;
+      }
       run_opts.out_dir = out_dir;
+      run_opts.handle_signals = true;
       for (int i = 0; i < argc; ++i) run_opts.command_line += (i ? " " : "") + std::string(argv[i]);
       const gransph::RunResult r = gransph::run_case(c, run_opts);
+      if (r.signal != 0) {
+        std::cerr << fmt::format("{}: interrupted by {} at t = {:.6g} s after {} frames; checkpoint {}; continue with: "
+                                 "gransph run {} --restart {}\n",
+                                 c.name, r.stop_reason, r.simulated_time, r.frames, r.checkpoint.string(), case_file,
+                                 r.out_dir.string());
+        return 128 + r.signal;
+      }
       if (!run_opts.quiet)
         std::cerr << fmt::format("{}: {} ({}), {} frames, {} steps, {:.1f} s wall, {:.3g} particle-steps/s -> {}\n",
                                  c.name, r.status, r.stop_reason, r.frames, r.steps, r.wall_seconds,
@@ -101,6 +130,9 @@ int main(int argc, char** argv) {
         ro.out_dir = r.out_dir.string();
         ro.quiet = run_opts.quiet;
         ro.mp4 = true;
+        // A log scale shows the slip surfaces (plastic strain ~0.1–1) under the basal shear
+        // (~10) that dominates a linear one.
+        ro.log = true;
         return gransph::render::run(ro);
       }
 #endif
@@ -108,6 +140,7 @@ int main(int argc, char** argv) {
     }
 #ifdef GRANSPH_HAVE_RENDER
     if (*render) return gransph::render::run(render_opts);
+    if (*report) return gransph::render::run_report(report_opts);
 #endif
   } catch (const gransph::SimulationError& e) {
     std::cerr << "gransph: simulation failed: " << e.what() << "\n";

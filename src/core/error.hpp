@@ -20,4 +20,9 @@ struct SimulationError : Error {
   using Error::Error;
 };
 
+// A checkpoint that cannot be used: damaged, foreign, of another format version or another case.
+struct CheckpointError : Error {
+  CheckpointError(const std::string& file, const std::string& what) : Error(file + ": " + what) {}
+};
+
 }  // namespace gransph

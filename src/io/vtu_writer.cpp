@@ -3,7 +3,11 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
+#include <vtkCommand.h>
+#include <vtkErrorCode.h>
+#include <vtkExecutive.h>
 #include <vtkCellType.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
@@ -121,16 +125,40 @@ void write_vtu(const std::filesystem::path& path, const Particles& p, const Fram
   writer->EncodeAppendedDataOff();
   writer->SetCompressorTypeToZLib();
   writer->SetCompressionLevel(1);  // fast; the arrays compress well even so
+  // VTK reports failures (a full disk) on the console by default; collect them for one clear line.
+  std::string vtk_message, pipeline_message;
+  auto collect = [](vtkObject*, unsigned long, void* client, void* call) {
+    auto& m = *static_cast<std::string*>(client);
+    if (m.empty() && call) m = static_cast<const char*>(call);
+  };
+  vtkNew<vtkCallbackCommand> on_error, on_pipeline_error;
+  on_error->SetClientData(&vtk_message);
+  on_error->SetCallback(collect);
+  on_pipeline_error->SetClientData(&pipeline_message);  // "returned failure for request": no news
+  on_pipeline_error->SetCallback(collect);
+  writer->AddObserver(vtkCommand::ErrorEvent, on_error);
+  writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, on_pipeline_error);
   if (writer->Write() != 1 || writer->GetErrorCode() != 0) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
-    throw Error("cannot write " + path.string() + " (VTK writer failed; disk full or folder not writable?)");
+    const unsigned long code = writer->GetErrorCode();
+    std::string why;
+    if (code == vtkErrorCode::OutOfDiskSpaceError) why = "no space left on the device (disk full)";
+    else if (code == vtkErrorCode::CannotOpenFileError) why = "cannot create the file (folder not writable?)";
+    else if (const auto sp = std::filesystem::space(path.parent_path(), ec); !ec && sp.available < (1u << 20))
+      why = "no space left on the device (disk full)";
+    else why = "the VTK writer failed" + (vtk_message.empty() ? std::string() : ": " + vtk_message);
+    throw Error("cannot write " + path.string() + ": " + why);
   }
   commit_file(tmp, path);
 }
 
 void PvdFile::add(double time, const std::string& relative_file) {
   frames_.emplace_back(time, relative_file);
+  write();
+}
+
+void PvdFile::write() const {
   std::string xml =
       "<?xml version=\"1.0\"?>\n"
       "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n";

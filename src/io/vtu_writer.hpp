@@ -19,9 +19,13 @@ void write_vtu(const std::filesystem::path& path, const Particles& p, const Fram
 
 class PvdFile {
  public:
-  explicit PvdFile(std::filesystem::path path) : path_(std::move(path)) {}
+  explicit PvdFile(std::filesystem::path path, std::vector<std::pair<double, std::string>> frames = {})
+      : path_(std::move(path)), frames_(std::move(frames)) {}
   // Adds a frame (file relative to the pvd's folder) and rewrites the pvd atomically.
   void add(double time, const std::string& relative_file);
+  // Rewrites the pvd atomically with the frames so far (e.g. after a restart).
+  void write() const;
+  const std::vector<std::pair<double, std::string>>& frames() const { return frames_; }
 
  private:
   std::filesystem::path path_;

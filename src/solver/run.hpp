@@ -1,7 +1,8 @@
 #pragma once
 // A whole run: the time loop with its output schedule and stop conditions, writing
 // output/<case>/ — <name>.pvd, frames/<name>_NNNNNN.vtu, diagnostics.csv, deposit_profile.csv
-// (shear.csv for simple shear) and run.json.
+// (shear.csv for simple shear), run.json and checkpoint_A.bin / checkpoint_B.bin (the newest two
+// checkpoints, every case.checkpoint_interval of simulated time, at the end and on SIGINT/SIGTERM).
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -16,20 +17,32 @@ struct RunOptions {
   bool overwrite = false;  // replace the output of an earlier run in out_dir
   int threads = 0;         // 0: OpenMP's default
   std::string command_line;
+  // Continue the run in out_dir from its newest valid checkpoint (same case; end_time may be later).
+  bool restart = false;
+  // SIGINT/SIGTERM: finish the step, write the frames due and a checkpoint, return with
+  // status "interrupted" (a second signal exits at once). Installed for the run only.
+  bool handle_signals = false;
+  // For tests: behave as if SIGINT arrived once the solver has made this many steps (0: never).
+  long interrupt_after_steps = 0;
 };
 
 struct RunResult {
   std::filesystem::path out_dir;
-  std::string status;       // "completed" or why not
-  std::string stop_reason;  // "end_time", "at_rest", or the error
+  std::string status;       // "completed", "interrupted", or "failed: ..."
+  std::string stop_reason;  // "end_time", "at_rest", "SIGINT"/"SIGTERM", or the error
   long steps = 0;
   double simulated_time = 0, wall_seconds = 0, particle_steps_per_second = 0;
   std::size_t material_particles = 0, boundary_particles = 0;
   int frames = 0;
+  int signal = 0;                    // the signal that interrupted the run (0: none)
+  std::filesystem::path checkpoint;  // the newest checkpoint written (or kept)
+  double checkpoint_time = -1;
+  double restarted_from = -1;        // simulated time of the checkpoint continued from (-1: fresh run)
 };
 
 // Runs the case; a simulation failure is reported in the result (status) after everything
-// computed so far is written, then rethrown as SimulationError.
+// computed so far is written, then rethrown as SimulationError (naming the frame and checkpoint
+// kept). An interruption returns normally with status "interrupted" and `signal` set.
 RunResult run_case(const Case& c, const RunOptions& options);
 
 std::string git_revision();

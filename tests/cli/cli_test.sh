@@ -36,7 +36,7 @@ expect "help" 0 "--threads" -- "$gransph" run --help
 
 # A short run, then a second one into the same folder is refused unless --overwrite.
 expect "short run" 0 "completed" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --set case.end_time=0.0004
-expect "no clobber" 2 "holds the output of an earlier run; use --overwrite" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --quiet
+expect "no clobber" 2 "holds the output of an earlier run; use --overwrite to replace it" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --quiet
 expect "overwrite" 0 "" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --quiet --overwrite --set case.end_time=0.0004
 for f in simple_shear.pvd frames/simple_shear_000000.vtu frames/simple_shear_000002.vtu diagnostics.csv shear.csv run.json; do
   [ -s "$work/run/$f" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: missing $f"; }

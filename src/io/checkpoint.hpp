@@ -1,0 +1,61 @@
+#pragma once
+// Checkpoints: the full particle state, the integrator state and the run's output bookkeeping,
+// enough to continue a run bit-identically (`gransph run CASE --restart OUT_DIR`).
+//
+// File layout (little-endian, host doubles):
+//   8 bytes   magic "GRSPHCKP"
+//   u32       format version (checkpoint_format_version)
+//   u32       reserved (0)
+//   u64       payload length in bytes
+//   u64       FNV-1a 64 of the payload
+//   payload   see checkpoint.cpp (write_payload)
+// Written atomically (complete or absent); the newest two are kept (checkpoint_A.bin / _B.bin).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "case/case.hpp"
+#include "particles/particles.hpp"
+
+namespace gransph {
+
+constexpr std::uint32_t checkpoint_format_version = 1;
+
+struct Checkpoint {
+  std::uint64_t case_hash = 0;  // case_hash() of the case that wrote it
+  // integrator
+  double time = 0, last_dt = 0;
+  long steps = 0;
+  // output bookkeeping
+  int next_frame = 1;  // index of the next output time (t_out = next_frame * output_interval)
+  int frames = 0;      // frames written so far (the next VTU's number)
+  double rest_since = -1.0;
+  double wall_seconds = 0;  // wall time of the run so far (over all its restarts)
+  int restarts = 0;
+  bool finished = false;  // the run reached its end (end_time or at rest)
+  std::string stop_reason;
+  std::vector<std::pair<double, std::string>> pvd_frames;  // (time, relative file)
+  std::string diagnostics_csv, shear_csv;
+  Particles particles;
+};
+
+// FNV-1a 64 over a byte range (chainable through `seed`).
+std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t seed = 14695981039346656037ull);
+
+// A hash of everything in the resolved case that determines the simulated state: every key but
+// case.end_time (a run may be continued to a later end) and case.checkpoint_interval.
+std::uint64_t case_hash(const Case& c);
+
+// Serialises and writes atomically; throws Error naming the file on failure.
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint& ck);
+
+// Reads and checks magic, version, length, checksum and (expected_case_hash != 0) the case.
+// Throws CheckpointError naming the file and what is wrong.
+Checkpoint read_checkpoint(const std::filesystem::path& file, std::uint64_t expected_case_hash);
+
+// The two checkpoint slots in an output folder.
+std::filesystem::path checkpoint_path(const std::filesystem::path& out_dir, int slot);  // slot 0: A, 1: B
+
+}  // namespace gransph
