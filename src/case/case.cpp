@@ -57,6 +57,8 @@ const std::vector<Spec>& schema() {
        "at rest: root-mean-square speed of the material below this"},
       {"case", "rest_duration", &Case::rest_duration, 0.1, "s", 0.0, inf, false, false, {},
        "at rest: ... for at least this long (checked at every output)"},
+      {"case", "checkpoint_interval", &Case::checkpoint_interval, 0.1, "s", 0.0, inf, false, false, {},
+       "simulated time between checkpoints (for --restart; also written at the end and on SIGINT/SIGTERM; 0: only then)"},
       // [material]
       {"material", "density", &Case::density, Required{}, "kg/m^3", 1.0, 1e5, false, false, {}, "initial density ρ₀"},
       {"material", "youngs_modulus", &Case::youngs_modulus, Required{}, "Pa", 0.0, 1e12, true, false, {}, "Young's modulus E"},
@@ -103,7 +105,7 @@ const std::vector<Spec>& schema() {
       {"numerics", "diffusion", &Case::diffusion, "dp", "", -inf, inf, false, false,
        {"dp", "mc", "eta0", "none", "artificial_viscosity"},
        "stabilisation: dp (Drucker–Prager η, I&G), mc (Mohr–Coulomb η), eta0 (μ_eΔt), none, or Monaghan artificial viscosity"},
-      {"numerics", "eta_max", &Case::eta_max, Computed{"G * C_cfl * h / c_p (Hooke's own diffusion μ_eΔt)"}, "Pa s",
+      {"numerics", "eta_max", &Case::eta_max, Computed{"(κ + α_φ ρ g cosθ H) / (4 √(g/H)): η_DP at the column base at |ε̇| = 2√(g/H); simple shear: τ_y/γ̇"}, "Pa s",
        0.0, inf, false, false, {}, "upper clip of η (dp, mc)"},
       {"numerics", "eta_min", &Case::eta_min, Computed{"1e-3 * eta_max"}, "Pa s", 0.0, inf, false, false, {},
        "lower clip of η (dp, mc)"},
@@ -368,10 +370,18 @@ class Loader {
     } else if (key == "bed.wall_height") {
       c.wall_height = 1.2 * c.height;
     } else if (key == "numerics.eta_max") {
+      // The Drucker–Prager coefficient (I&G 15) at the column's base, p = ρ g_n H, strained at
+      // |ε̇| = 2√(g/H) — the collapse's own time scale √(H/g); independent of Δx so that a
+      // resolution study refines the discretisation, not the physics. (Simple shear: τ_y/γ̇.)
       const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle,
                                                     c.dilatancy_angle, c.cohesion);
-      const double c_p = std::sqrt((m.K + 4.0 / 3.0 * m.G) / c.density);
-      c.eta_max = m.G * c.cfl * c.smoothing_length() / c_p;  // μ_e Δt_cfl
+      if (c.setup == "simple_shear") {
+        c.eta_max = (m.kappa + 3.0 * m.alpha_phi * c.shear_pressure) / c.shear_rate;
+      } else {
+        const double g = std::max(c.gravity, 1e-3);
+        const double p_base = c.density * g * std::cos(c.inclination * M_PI / 180.0) * c.height;
+        c.eta_max = (m.kappa + m.alpha_phi * p_base) / (2.0 * 2.0 * std::sqrt(g / c.height));
+      }
     } else if (key == "numerics.eta_min") {
       // eta_max is computed before eta_min when both are defaults (schema order)
       c.eta_min = 1e-3 * c.eta_max;

@@ -18,6 +18,7 @@ struct Case {
   double end_time, output_interval;
   bool stop_at_rest;
   double rest_speed, rest_duration;
+  double checkpoint_interval;
   // [material]
   double density, youngs_modulus, poisson_ratio, friction_angle, dilatancy_angle, cohesion;
   // [column]

@@ -45,9 +45,10 @@ TEST_CASE("a minimal case resolves every key with its default", "[case]") {
   CHECK(c.condition == "no-slip");
   CHECK(c.k0 == Approx(1.0 - std::sin(19.8 * M_PI / 180.0)));
   CHECK(c.bed_friction_angle == 19.8);
-  // η_max = μ_e Δt_cfl = G · C_cfl h / c_p
-  const double G = 0.84e6 / 2.6, K = 0.84e6 / (3 * 0.4);
-  CHECK(c.eta_max == Approx(G * 0.2 * 1.2 * 0.005 / std::sqrt((K + 4.0 / 3.0 * G) / 2650.0)));
+  // η_max = α_φ ρ g H / (4 √(g/H)), independent of the spacing
+  CHECK(c.eta_max == Approx(0.11081 * 2650 * 9.81 * 0.1 / (4 * std::sqrt(9.81 / 0.1))).epsilon(1e-4));
+  const Case fine = load_case_from_string(minimal, "cases/minimal.toml", {{"numerics.particle_spacing", "0.0025"}});
+  CHECK(fine.eta_max == c.eta_max);
   CHECK(c.eta_min == Approx(1e-3 * c.eta_max));
   for (const auto& k : schema_documentation()) {
     INFO(k.section << "." << k.key);
