@@ -34,7 +34,8 @@ find_package(nlohmann_json REQUIRED)
 set(GRANSPH_VTK_COMPONENTS CommonCore CommonDataModel IOXML)
 if(GRANSPH_RENDER)
   list(APPEND GRANSPH_VTK_COMPONENTS CommonExecutionModel CommonMisc IOCore IOXMLParser IOImage
-       RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle)
+       RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
+       ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2)
 endif()
 find_package(VTK 9.1 REQUIRED COMPONENTS ${GRANSPH_VTK_COMPONENTS})
 

@@ -57,3 +57,24 @@ vtk_module_autoinit(TARGETS gransph_render_synthetic MODULES ${VTK_LIBRARIES})
 
 add_executable(gransph_render_bench bench/render_bench.cpp)
 target_link_libraries(gransph_render_bench PRIVATE gransph_render_internals gransph_render_synthetic)
+
+# gransph_report: verification/validation charts (VTK charts through the same OSMesa context)
+# and report.md. API in include/gransph/render/report.hpp; `gransph-report` on its own.
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 CommonDataModel IOXML)
+set(GRANSPH_REPORT_VTK_LIBRARIES ${VTK_LIBRARIES})
+find_package(nlohmann_json REQUIRED)
+add_library(gransph_report STATIC
+  src/report.cpp
+  src/report_data.cpp
+  src/report_plot.cpp)
+target_include_directories(gransph_report
+  PUBLIC include
+  PRIVATE src)
+target_link_libraries(gransph_report
+  PUBLIC CLI11::CLI11 gransph_render
+  PRIVATE OSMesa::OSMesa ${GRANSPH_REPORT_VTK_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json)
+vtk_module_autoinit(TARGETS gransph_report MODULES ${GRANSPH_REPORT_VTK_LIBRARIES})
+
+add_executable(gransph-report report_main.cpp)
+target_link_libraries(gransph-report PRIVATE gransph_report CLI11::CLI11)

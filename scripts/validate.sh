@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# Verification and validation runs, then the report (docs/validation/report.md + PNGs).
+#
+#   scripts/validate.sh [--only GROUP[,GROUP...]] [--no-report]
+#
+# Environment:
+#   BUILD      build folder holding src/gransph and render/gransph-report  (default: build)
+#   GRANSPH    the solver binary                       (default: $BUILD/src/gransph)
+#   REPORT     the report binary                       (default: $BUILD/render/gransph-report)
+#   THREADS    OpenMP threads per run                  (default: 2)
+#   OUT        where the runs go                       (default: output/validation)
+#   TO         where the report goes                   (default: docs/validation)
+#
+# Runs are sequential, cheapest and most important first. A run whose run.json says
+# "completed" is kept, not re-run (delete its folder to redo it), so an interrupted validation
+# resumes where it stopped; a run that failed is kept too (it is deterministic), shown as failed. Runs are grouped by folder: every folder under $OUT is one study
+# (one set of plots in the report). Total on 2 cores: see docs/validation/report.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+BUILD=${BUILD:-build}
+GRANSPH=${GRANSPH:-$BUILD/src/gransph}
+REPORT=${REPORT:-$BUILD/render/gransph-report}
+THREADS=${THREADS:-2}
+OUT=${OUT:-output/validation}
+TO=${TO:-docs/validation}
+ONLY=""
+DO_REPORT=1
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --only) ONLY=",$2,"; shift 2 ;;
+    --no-report) DO_REPORT=0; shift ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    *) echo "validate.sh: unknown argument '$1'" >&2; exit 2 ;;
+  esac
+done
+[[ -x "$GRANSPH" ]] || { echo "validate.sh: no solver at $GRANSPH (build first, or set BUILD/GRANSPH)" >&2; exit 1; }
+
+start=$(date +%s)
+failed=()
+# run GROUP NAME CASE [--set k=v ...]
+run() {
+  local group=$1 name=$2 case_file=$3; shift 3
+  [[ -z "$ONLY" || "$ONLY" == *",$group,"* ]] || return 0
+  local dir="$OUT/$group/$name"
+  if [[ -f "$dir/run.json" ]] && ! grep -q '"status": "interrupted' "$dir/run.json"; then
+    echo "validate: $group/$name: kept (run earlier: $(grep -o '"status": "[^"]*' "$dir/run.json" | cut -c12-40))"
+    return 0
+  fi
+  local sets=()
+  for kv in "$@"; do sets+=(--set "$kv"); done
+  local t0=$(date +%s)
+  mkdir -p "$OUT/$group"
+  # A run that fails (e.g. diffusion none blowing up) is a result too: its run.json says why and
+  # the report shows it; carry on with the others.
+  if "$GRANSPH" run "$case_file" --out "$dir" --threads "$THREADS" --quiet --overwrite "${sets[@]}"; then
+    echo "validate: $group/$name: $(( $(date +%s) - t0 )) s"
+  else
+    echo "validate: $group/$name: FAILED after $(( $(date +%s) - t0 )) s (see $dir/run.json)"
+    failed+=("$group/$name")
+  fi
+}
+# alias GROUP NAME TARGET: the same run shown in a second study (a relative symlink)
+alias_run() {
+  local group=$1 name=$2 target=$3
+  [[ -z "$ONLY" || "$ONLY" == *",$group,"* ]] || return 0
+  mkdir -p "$OUT/$group"
+  ln -sfn "$target" "$OUT/$group/$name"
+}
+
+V=cases/validation
+IC=cases/inclined_collapse.toml
+BUI=cases/column_collapse_bui2008.toml
+T1=case.end_time=1.0   # the collapse sweeps stop at 1 s: the flow is over by about 0.6 s
+
+# --- verification -------------------------------------------------------------------------
+run shear phi30_iso       $V/simple_shear_phi30_iso.toml
+run shear phi19p8_iso     $V/simple_shear_phi19p8_iso.toml
+run shear phi30_k0        $V/simple_shear_phi30_k0.toml
+run shear phi30_iso_dp    $V/simple_shear_phi30_iso_dp.toml
+run geostatic column      $V/geostatic_column.toml
+run block theta10         $V/block_slope_10.toml
+run block theta35         $V/block_slope_35.toml
+# --- validation: Bui et al. (2008) ----------------------------------------------------------
+run bui2008 dx4mm         $BUI numerics.particle_spacing=0.004
+# --- resolution (0.2 x 0.14 m column at 10 deg; spacings must divide 0.14 m) ----------------
+run resolution dx10mm     $IC $T1 numerics.particle_spacing=0.01
+run resolution dx5mm      $IC $T1 numerics.particle_spacing=0.005
+# --- inclination sweep (rough bed, below phi = 23.5 deg), default 4 mm ---------------------
+for th in 00 05 10 15 20; do
+  run inclination theta$th $IC $T1 bed.inclination=$((10#$th))
+done
+# --- diffusion coefficient (5 mm) -------------------------------------------------------------
+# A longer bed (1.6 m) than the default's 0.8 m: with less dissipation single particles are
+# thrown ahead of the flow, and a particle passing the end of the bed stops the run.
+D=(case.end_time=1.0 numerics.particle_spacing=0.005 bed.length=1.6)
+run diffusion dp          $IC "${D[@]}"
+run diffusion mc          $IC "${D[@]}" numerics.diffusion=mc
+run diffusion eta0        $IC "${D[@]}" numerics.diffusion=eta0
+run diffusion none        $IC "${D[@]}" numerics.diffusion=none
+run diffusion artificial_viscosity $IC "${D[@]}" numerics.diffusion=artificial_viscosity
+# eta_max default at 5 mm: G C_cfl h / c_p = 15.66 Pa s; eta_min default 1e-3 of it
+run diffusion dp_etamax_0.1x $IC "${D[@]}" numerics.eta_max=0.811 numerics.eta_min=0.00811
+run diffusion dp_etamin_10x  $IC "${D[@]}" numerics.eta_min=0.0811
+# --- aspect ratio at 10 deg (4 mm) --------------------------------------------------------------
+run aspect a0.40          $IC $T1 column.height=0.08
+alias_run aspect a0.70    ../inclination/theta10
+run aspect a1.40          $IC $T1 column.height=0.28 bed.length=1.2
+# --- the expensive ones last ---------------------------------------------------------------------
+run resolution dx2.5mm    $IC $T1 numerics.particle_spacing=0.0025
+run bui2008 dx2mm         $BUI
+
+echo "validate: runs done in $(( $(date +%s) - start )) s${failed:+; failed (shown in the report): ${failed[*]}}"
+if [[ $DO_REPORT == 1 ]]; then
+  [[ -x "$REPORT" ]] || { echo "validate.sh: no report tool at $REPORT" >&2; exit 1; }
+  dirs=()
+  for d in "$OUT"/*/*; do [[ -f "$d/run.json" ]] && dirs+=("$d"); done
+  refs=()
+  for r in cases/reference/*.csv; do refs+=(--reference "$r"); done
+  "$REPORT" "${dirs[@]}" "${refs[@]}" --to "$TO"
+  echo "validate: report in $TO/report.md ($(( $(date +%s) - start )) s in all)"
+fi

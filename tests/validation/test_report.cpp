@@ -1,0 +1,99 @@
+// gransph-report on synthetic run folders: the charts come out non-blank and small, report.md
+// tables the figures beside their references, and bad input fails with one clear line.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <unistd.h>
+
+#include "gransph/render/report.hpp"
+
+namespace fs = std::filesystem;
+using gransph::render::ReportOptions;
+using gransph::render::run_report;
+
+namespace {
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void write(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
+std::string run_json(const std::string& name, const std::string& setup, double theta, double dx) {
+  return R"({"case": {"case": {"name": ")" + name + R"(", "setup": ")" + setup +
+         R"(", "end_time": 1.0},
+  "material": {"density": 2040.0, "youngs_modulus": 5.84e6, "poisson_ratio": 0.3, "friction_angle": 30.0},
+  "column": {"width": 0.2, "height": 0.1, "k0": 0.5},
+  "bed": {"inclination": )" + std::to_string(theta) + R"(, "condition": "no-slip", "friction_angle": 30.0, "front_wall": false},
+  "numerics": {"particle_spacing": )" + std::to_string(dx) + R"(, "gravity": 9.81, "diffusion": "dp", "eta_max": 1.0, "eta_min": 0.001},
+  "shear": {"pressure": 10000.0, "k0": 1.0}},
+ "status": "completed", "stop_reason": "end_time", "simulated_time": 1.0, "wall_seconds": 1.0,
+ "material_particles": 100, "steps": 10, "threads": 1})";
+}
+}  // namespace
+
+TEST_CASE("the report draws shear and collapse studies and tables figures against references", "[render][report]") {
+  const fs::path base = fs::temp_directory_path() / ("gransph_report_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  // A simple shear run on the exact bilinear curve (G = 2.246 MPa, τ_y = 4804 Pa).
+  const double G = 5.84e6 / 2.6, tau_y = 4803.8;
+  std::string shear = "time,shear_strain,shear_stress,sigma_xx,sigma_yy,sigma_zz,I1,sqrt_J2,plastic_strain\n";
+  for (int k = 0; k <= 50; ++k) {
+    const double g = 2e-4 * k;
+    shear += std::to_string(g) + "," + std::to_string(g) + "," + std::to_string(std::min(G * g, tau_y)) +
+             ",-1e4,-1e4,-1e4,-3e4,0," + std::to_string(std::max(0.0, g - tau_y / G) / std::sqrt(3.0)) + "\n";
+  }
+  write(base / "runs/shear/iso/run.json", run_json("simple_shear", "simple_shear", 0, 0.002));
+  write(base / "runs/shear/iso/shear.csv", shear);
+  // Two collapses at different inclinations (no frames: the frame-based figures are skipped).
+  for (int th : {0, 10}) {
+    const fs::path d = base / ("runs/slope/theta" + std::to_string(th));
+    write(d / "run.json", run_json("my_collapse", "collapse", th, 0.004));
+    std::string diag = "time,front_position,runout,max_speed,kinetic_energy,max_height\n";
+    for (int k = 0; k <= 10; ++k) {
+      const double t = 0.1 * k, r = (0.1 + 0.01 * th) * t;
+      diag += std::to_string(t) + "," + std::to_string(0.2 + r) + "," + std::to_string(r) + ",0.1,0.01,0.1\n";
+    }
+    write(d / "diagnostics.csv", diag);
+    write(d / "deposit_profile.csv", "x,height\n0.002,0.1\n0.1,0.08\n0.2,0.04\n0.3,0.01\n");
+  }
+  write(base / "ref/profile.csv", "# source: made up for this test\n# case: my_collapse\nx,height\n0,0.1\n0.3,0.0\n");
+  write(base / "ref/figures.csv",
+        "# source: made up for this test\ncase,figure,value,lower,upper,unit,note\n"
+        "my_collapse,runout (front − initial front),0.1,0.09,0.11,m,test band\n");
+
+  ReportOptions o;
+  o.run_dirs = {(base / "runs/shear/iso").string(), (base / "runs/slope/theta0").string(),
+                (base / "runs/slope/theta10").string()};
+  o.reference_files = {(base / "ref/profile.csv").string(), (base / "ref/figures.csv").string()};
+  o.to_dir = (base / "report").string();
+  o.quiet = true;
+  REQUIRE(run_report(o) == 0);
+
+  const std::string md = slurp(base / "report/report.md");
+  CHECK(md.find("shear_tau_gamma.png") != std::string::npos);
+  CHECK(md.find("slope_runout_inclination.png") != std::string::npos);
+  CHECK(md.find("| shear/iso | τ at γ = 1 % |") != std::string::npos);
+  CHECK(md.find("| slope/theta0 | runout (front − initial front) | 0.1 | 0.1 | [0.09, 0.11] |") != std::string::npos);
+  CHECK(md.find("| slope/theta10 | runout (front − initial front) | 0.2 | 0.1 | [0.09, 0.11] | m | **outside**") !=
+        std::string::npos);
+  for (const char* png : {"shear_tau_gamma.png", "slope_front.png", "slope_deposit.png", "slope_runout_inclination.png"}) {
+    INFO(png);
+    REQUIRE(fs::exists(base / "report" / png));
+    CHECK(fs::file_size(base / "report" / png) > 2000);
+    CHECK(fs::file_size(base / "report" / png) < 100000);
+  }
+
+  // A reference without its source is refused, naming the file.
+  write(base / "ref/nosource.csv", "x,height\n0,0.1\n");
+  o.reference_files = {(base / "ref/nosource.csv").string()};
+  CHECK_THROWS_WITH(run_report(o), Catch::Contains("nosource.csv") && Catch::Contains("# source:"));
+  fs::remove_all(base);
+}
