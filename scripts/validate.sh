@@ -88,7 +88,7 @@ run resolution dx10mm     $IC $T1 numerics.particle_spacing=0.01
 run resolution dx5mm      $IC $T1 numerics.particle_spacing=0.005
 # --- inclination sweep (rough bed, below phi = 23.5 deg), default 4 mm ---------------------
 for th in 00 05 10 15 20; do
-  run inclination theta$th $IC $T1 bed.inclination=$((10#$th))
+  run inclination theta$th $IC $T1 bed.inclination=$((10#$th)) bed.length=1.6
 done
 # --- diffusion coefficient (5 mm) -------------------------------------------------------------
 # A longer bed (1.6 m) than the default's 0.8 m: with less dissipation single particles are
