@@ -8,6 +8,8 @@
 // keep it in the renderer only.
 #include "osmesa_context.hpp"
 
+#include <vtkGenericOpenGLRenderWindow.h>
+
 #include <GL/osmesa.h>
 
 #include <cstring>
@@ -79,6 +81,16 @@ std::string OSMesaContext::gl_version() const {
   auto get = reinterpret_cast<GetString>(OSMesaGetProcAddress("glGetString"));
   const unsigned char* v = get ? get(0x1F02 /* GL_VERSION */) : nullptr;
   return v ? reinterpret_cast<const char*>(v) : "unknown";
+}
+
+void adopt_current_context(vtkGenericOpenGLRenderWindow& window, int width, int height) {
+  window.SetOwnContext(false);
+  window.SetSize(width, height);
+  window.SetMultiSamples(0);
+  window.SetFrameBlitModeToNoBlit();
+  window.SetIsCurrent(true);
+  window.SetMapped(true);
+  window.SetReadyForRendering(true);
 }
 
 }  // namespace gransph::render

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+class vtkGenericOpenGLRenderWindow;
+
 namespace gransph::render {
 
 class OSMesaContext {
@@ -23,5 +25,9 @@ class OSMesaContext {
   int width_, height_;
   std::vector<unsigned char> buffer_;  // the default framebuffer (RGBA8)
 };
+
+// Makes `window` draw into the current OSMesa context: VTK neither creates nor owns it (no X
+// anywhere), no multisampling, no frame blit.
+void adopt_current_context(vtkGenericOpenGLRenderWindow& window, int width, int height);
 
 }  // namespace gransph::render

@@ -88,13 +88,7 @@ struct ChartWriter::Impl {
 
 ChartWriter::ChartWriter(int width, int height) : impl_(std::make_unique<Impl>(width, height)) {
   Impl& s = *impl_;
-  s.window->SetOwnContext(false);
-  s.window->SetSize(width, height);
-  s.window->SetMultiSamples(0);
-  s.window->SetFrameBlitModeToNoBlit();
-  s.window->SetIsCurrent(true);
-  s.window->SetMapped(true);
-  s.window->SetReadyForRendering(true);
+  adopt_current_context(*s.window, width, height);
   s.window->AddRenderer(s.renderer);
   s.renderer->SetBackground(1, 1, 1);
   s.grab->SetInput(s.window);

@@ -123,14 +123,7 @@ Scene::Scene(const View2D& view, double disc_radius, const std::vector<FieldStyl
   const int w = view.width, h = view.height;
   disc_radius = std::max(disc_radius, 0.75 * view.world_per_pixel);  // never sub-pixel
 
-  // A window on the context made above: VTK neither creates nor owns it (no X anywhere).
-  s.window->SetOwnContext(false);
-  s.window->SetSize(w, h);
-  s.window->SetMultiSamples(0);
-  s.window->SetFrameBlitModeToNoBlit();
-  s.window->SetIsCurrent(true);
-  s.window->SetMapped(true);
-  s.window->SetReadyForRendering(true);
+  adopt_current_context(*s.window, w, h);  // a window on the context made above
   s.window->AddRenderer(s.renderer);
   s.renderer->SetBackground(background_rgb[0], background_rgb[1], background_rgb[2]);
 
