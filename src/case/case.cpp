@@ -189,6 +189,17 @@ std::string default_text(const Default& d) {
       d);
 }
 
+// A key or value as it may be echoed in a message: control bytes escaped, at most 60 characters.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (unsigned char ch : text) {
+    if (out.size() >= 60) return out + "…";
+    if (ch < 0x20 || ch == 0x7f) out += fmt::format("\\x{:02x}", ch);
+    else out += static_cast<char>(ch);
+  }
+  return out;
+}
+
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -252,7 +263,8 @@ class Loader {
     const std::string full = key.empty() ? section : section + "." + key;
     auto it = origin_.find(full);
     std::string where = source_ + (it != origin_.end() ? " (" + it->second + ")" : "");
-    throw CaseError(where, key.empty() ? "[" + section + "]" : "[" + section + "] " + key, what);
+    throw CaseError(where, key.empty() ? "[" + printable(section) + "]" : "[" + printable(section) + "] " + printable(key),
+                    what);
   }
 
   Case load(toml::table raw, const Overrides& overrides) {
@@ -336,7 +348,7 @@ class Loader {
             if (!n.is_string()) fail(s.section, s.key, want);
             const std::string v = n.as_string()->get();
             if (!s.choices.empty() && std::find(s.choices.begin(), s.choices.end(), v) == s.choices.end())
-              fail(s.section, s.key, "\"" + v + "\" is not allowed" + suggestion(v, s.choices) + "; allowed: " + allowed_text(s));
+              fail(s.section, s.key, "\"" + printable(v) + "\" is not allowed" + suggestion(v, s.choices) + "; allowed: " + allowed_text(s));
             c.*member = v;
           }
         },
@@ -394,7 +406,9 @@ class Loader {
                                                   c.output_interval, c.end_time));
     for (char ch : c.name)
       if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
-        fail("case", "name", "\"" + c.name + "\" has a character other than letters, digits, _ - .");
+        fail("case", "name", "\"" + printable(c.name) + "\" has a character other than letters, digits, _ - .");
+    if (c.name.size() > 100)
+      fail("case", "name", fmt::format("is {} characters long; allowed: at most 100 (it names files)", c.name.size()));
     if (c.name.empty()) fail("case", "name", "is empty; allowed: letters, digits, _ - .");
     if (c.dilatancy_angle > c.friction_angle)
       fail("material", "dilatancy_angle", fmt::format("{} deg exceeds friction_angle = {} deg; allowed: 0 <= ψ <= φ",

@@ -385,6 +385,10 @@ void Solver::check_domain() const {
   } else if (x.x() > d.xmax) {
     what = fmt::format("passed the end of the bed (x = {:.4g} m along the bed > {:.4g} m)", x.x(), d.xmax);
     cause = "the bed is too short for this runout: lengthen bed.length";
+  } else if (x.x() < d.xmin && x.y() >= 0.0) {
+    what = fmt::format("left the domain behind the back wall, over or through it (x = {:.4g} m, y = {:.4g} m in the "
+                       "bed frame)", x.x(), x.y());
+    cause = "material thrown over the wall (raise bed.wall_height) or a wall that did not hold it (time step too large)";
   } else {
     what = fmt::format("gone through the bed or wall (x = {:.4g} m, y = {:.4g} m in the bed frame)", x.x(), x.y());
     cause = "the boundary did not hold it: a time step too large or too few dummy layers";

@@ -133,3 +133,14 @@ TEST_CASE("the shipped cases load", "[case]") {
     CHECK(c.name == name);
   }
 }
+
+TEST_CASE("messages echo hostile keys and values printable and short", "[case]") {
+  std::string long_key(5000, 'k');
+  const std::string e = error_of(minimal + "\n[case]\n" + long_key + " = 1\n");
+  CHECK_THAT(e, Catch::Contains("[case] kkkk") && Catch::Contains("…: unknown key"));
+  CHECK(e.size() < 600);
+  const std::string ctl = error_of(minimal + "\n[case]\nname = \"a\\u0001b\"\n");
+  CHECK_THAT(ctl, Catch::Contains("\"a\\x01b\" has a character other than"));
+  CHECK_THAT(error_of(minimal + "\n[case]\nname = \"" + std::string(300, 'n') + "\"\n"),
+             Catch::Contains("[case] name: is 300 characters long; allowed: at most 100"));
+}
