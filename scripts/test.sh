@@ -15,6 +15,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   cd "$build"
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
   export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+  export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$here/tests/lsan.supp:print_suppressions=0}
   # unit + cli + robustness: a few minutes on 2 cores. The verification runs take ~20 min under the
   # sanitizers; GRANSPH_ASAN_LABELS='unit|robustness|verification' adds them.
   ctest --output-on-failure -L "${GRANSPH_ASAN_LABELS:-unit|robustness}" -j 2 --timeout 900 "$@"
