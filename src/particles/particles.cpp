@@ -44,11 +44,6 @@ void permute(std::vector<T>& v, const std::uint32_t* order, std::size_t n, std::
 }
 }  // namespace
 
-void Particles::reorder(const std::vector<std::uint32_t>& order) {
-  std::vector<double> scratch;
-  reorder(order, scratch);
-}
-
 void Particles::reorder(const std::vector<std::uint32_t>& order, std::vector<double>& scratch) {
   assert(order.size() == size());
   for (std::size_t k = 0; k < order.size(); ++k)

@@ -32,9 +32,8 @@ struct Particles {
            const Vec& wall_normal = Vec::Zero());
 
   // Permute: new position k holds old particle order[k]. The permutation must map the material
-  // range onto itself (and so the boundary range onto itself). For cache locality.
-  void reorder(const std::vector<std::uint32_t>& order);
-  // The same, with a scratch buffer kept by the caller (no allocation once it is large enough).
+  // range onto itself (and so the boundary range onto itself). For cache locality. `scratch` is
+  // kept by the caller, so there is no allocation once it is large enough.
   void reorder(const std::vector<std::uint32_t>& order, std::vector<double>& scratch);
 };
 
