@@ -1,0 +1,93 @@
+// 2D results are a fixed point of refactoring: each shipped 2D case (and the options the step
+// branches on) advanced a few hundred steps gives exactly the state the solver gave before the
+// architecture of issue 11 (dimension as a template, phases, field registry, material seam, bed).
+// The reference hashes were printed by the solver at commit 717f8fc; where the physics changes on
+// purpose, regenerate them (GRANSPH_PRINT_STATE_HASH=1 prints the new values) and say so in the
+// commit. Frames are a function of this state, so equal hashes mean bit-identical frames.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "case/case.hpp"
+#include "solver/solver.hpp"
+
+using namespace gransph;
+
+namespace {
+
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ull;
+  void add(const void* data, std::size_t n) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  }
+  void add(double v) { add(&v, sizeof v); }
+};
+
+// Every field the frames, diagnostics and checkpoints are made of, in id order.
+std::uint64_t state_hash(const Solver& s) {
+  const auto& p = s.particles();
+  std::vector<std::size_t> by_id(p.size());
+  std::iota(by_id.begin(), by_id.end(), std::size_t{0});
+  std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  Fnv f;
+  f.add(s.time());
+  for (std::size_t i : by_id) {
+    for (int k = 0; k < p.x[i].size(); ++k) f.add(p.x[i][k]), f.add(p.u[i][k]);
+    for (int k = 0; k < 9; ++k) f.add(p.sigma[i](k));
+    f.add(p.rho[i]);
+    if (p.is_material(i)) {
+      for (int k = 0; k < p.a[i].size(); ++k) f.add(p.a[i][k]);
+      f.add(p.plastic_strain[i]), f.add(p.eta[i]);
+    }
+  }
+  return f.h;
+}
+
+struct Variant {
+  const char* file;  // under cases/
+  Overrides overrides;
+  int steps;
+  std::uint64_t hash;
+};
+
+}  // namespace
+
+TEST_CASE("2D runs are bit-identical to the solver before the refactor", "[regression]") {
+  const bool print = std::getenv("GRANSPH_PRINT_STATE_HASH") != nullptr;
+  // Coarse spacings keep each variant to a second or two; 600 steps pass six reorders.
+  const std::vector<Variant> variants = {
+      {"inclined_collapse.toml", {}, 600, 0x27f3404a68528273ull},
+      {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "friction"},
+                                  {"numerics.diffusion", "none"}}, 600, 0x6317293f94f963afull},
+      {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "free-slip"},
+                                  {"numerics.diffusion", "artificial_viscosity"}, {"numerics.kernel", "wendland_c2"}},
+       600, 0x5d4f79f4ef55eff2ull},
+      {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"numerics.density", "continuity"},
+                                  {"numerics.velocity_gradient", "standard"}, {"numerics.diffusion", "mc"},
+                                  {"numerics.stress_diffusion", "0.1"}, {"material.cohesion", "200"}},
+       600, 0xeb6415076ce2aaa1ull},
+      {"column_collapse_bui2008.toml", {{"numerics.particle_spacing", "0.005"}}, 600, 0xace10cf60b231a49ull},
+      {"simple_shear.toml", {}, 600, 0xc5cc122cfca794a7ull},
+      {"validation/block_slope_35_granular.toml", {{"numerics.particle_spacing", "0.004"}}, 600, 0xb396bdb7137e3566ull},
+  };
+  for (const auto& v : variants) {
+    std::string label = v.file;
+    for (const auto& [k, val] : v.overrides) label += " " + k + "=" + val;
+    SECTION(label) {
+      const Case c = load_case(std::string(GRANSPH_SOURCE_DIR) + "/cases/" + v.file, v.overrides);
+      Solver s(c);
+      for (int i = 0; i < v.steps; ++i) s.step(s.stable_dt());
+      const std::uint64_t h = state_hash(s);
+      if (print) std::printf("%s: 0x%016llxull\n", label.c_str(), static_cast<unsigned long long>(h));
+      CHECK(h == v.hash);
+    }
+  }
+}
