@@ -46,9 +46,11 @@ std::size_t bytes(const std::vector<T>& v) {
   return v.capacity() * sizeof(T);
 }
 
-std::size_t particle_bytes(const Particles& p) {
-  return bytes(p.x) + bytes(p.u) + bytes(p.mass) + bytes(p.rho) + bytes(p.sigma) + bytes(p.id) + bytes(p.normal) +
-         bytes(p.x0) + bytes(p.a) + bytes(p.plastic_strain) + bytes(p.eta) + bytes(p.strain_rate_norm);
+template <int Dim>
+std::size_t particle_bytes(const Particles<Dim>& p) {
+  std::size_t sum = 0;
+  Particles<Dim>::for_each_field(p, [&](const char*, const auto& v, FieldRange) { sum += bytes(v); });
+  return sum;
 }
 
 struct ChildArgs {
@@ -60,7 +62,7 @@ struct ChildArgs {
 
 // The timed steps, out of line so callgrind can collect only them
 // (valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*timed_steps*').
-__attribute__((noinline)) void timed_steps(Solver& s, long steps) {
+__attribute__((noinline)) void timed_steps(Solver<2>& s, long steps) {
   for (long k = 0; k < steps; ++k) s.step(s.stable_dt());
 }
 
@@ -68,7 +70,7 @@ int run_child(const ChildArgs& a) {
   omp_set_num_threads(a.threads);
   const Case c = load_case(a.case_file, {{"numerics.particle_spacing", fmt::format("{}", a.spacing)}});
   const long rss0 = max_rss_kb();
-  Solver s(c);
+  Solver<2> s(c);
   // Untimed: advance to the warm-up time (a flowing state), then a few steps (first touch, caches).
   while (s.time() < a.warmup_time) s.step(s.stable_dt());
   for (long k = 0; k < a.warmup; ++k) s.step(s.stable_dt());
@@ -82,7 +84,7 @@ int run_child(const ChildArgs& a) {
   const long rss1 = max_rss_kb();
 
   // One output frame of the state, timed.
-  const Particles& p = s.particles();
+  const Particles<2>& p = s.particles();
   const fs::path vtu = fs::temp_directory_path() / fmt::format("gransph_bench_{}.vtu", ::getpid());
   const double v0 = omp_get_wtime();
   write_vtu(vtu, p, {s.time(), c.particle_spacing, c.inclination});
@@ -124,8 +126,8 @@ int run_child(const ChildArgs& a) {
       {"peak_rss_growth_bytes_per_particle", (rss1 - rss0) * 1024.0 / N},
       {"peak_rss_growth_bytes_per_material_particle", (rss1 - rss0) * 1024.0 / n},
       {"arrays_bytes_per_particle",
-       (particle_bytes(p) + s.neighbour_pairs() * NeighbourList::bytes_per_pair +
-        p.size() * NeighbourList::bytes_per_particle) / N},
+       (particle_bytes(p) + s.neighbour_pairs() * NeighbourList<2>::bytes_per_pair +
+        p.size() * NeighbourList<2>::bytes_per_particle) / N},
   };
   std::cout << j.dump() << std::endl;
   return 0;
@@ -263,7 +265,7 @@ int main(int argc, char** argv) {
     doc["omp_num_procs"] = omp_get_num_procs();
     doc["memory_note"] =
         "peak_rss_growth: getrusage ru_maxrss after the timed steps minus before the solver was built, per particle "
-        "(material + boundary) and per material particle; arrays: capacity of the Particles arrays plus the "
+        "(material + boundary) and per material particle; arrays: capacity of the Particles<2> arrays plus the "
         "neighbour list (candidate pairs x bytes per pair + per-particle index arrays), per particle";
     // Rewritten after every run, so an interrupted benchmark keeps what it measured.
     auto write = [&] {

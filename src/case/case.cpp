@@ -48,6 +48,8 @@ const std::vector<Spec>& schema() {
        "run name: output folder and file prefix (letters, digits, _ - .)"},
       {"case", "setup", &Case::setup, "collapse", "", -inf, inf, false, false, {"collapse", "simple_shear"},
        "collapse: a column released on a bed; simple_shear: a block under a prescribed homogeneous shear"},
+      {"case", "dimension", &Case::dimension, 2, "", 2.0, 3.0, false, false, {},
+       "2: plane strain (x along the bed, y normal to it); 3: z across the bed as well"},
       {"case", "end_time", &Case::end_time, 1.0, "s", 0.0, 1e4, true, false, {}, "simulated time at which the run stops"},
       {"case", "output_interval", &Case::output_interval, 0.02, "s", 0.0, inf, true, false, {},
        "simulated time between frames (and diagnostics rows)"},
@@ -69,12 +71,19 @@ const std::vector<Spec>& schema() {
        "dilatancy angle ψ (≤ φ; 0: no volume change in plastic flow)"},
       {"material", "cohesion", &Case::cohesion, 0.0, "Pa", 0.0, 1e9, false, false, {}, "cohesion c"},
       // [column]
-      {"column", "width", &Case::width, Required{}, "m", 0.0, 1e3, true, false, {},
+      {"column", "width", &Case::width, Computed{"required, but 2 × column.radius for a cylinder"}, "m", 0.0, 1e3, true, false, {},
        "column (or shear block) extent along the bed"},
       {"column", "height", &Case::height, Required{}, "m", 0.0, 1e3, true, false, {},
        "column (or shear block) extent normal to the bed"},
       {"column", "k0", &Case::k0, Computed{"1 - sin(friction_angle)"}, "", 0.0, 2.0, false, false, {},
        "initial lateral stress ratio K₀ = σ_h/σ_v (σ_zz too)"},
+      {"column", "shape", &Case::shape, "box", "", -inf, inf, false, false, {"box", "cylinder"},
+       "3D: a box [0, width] × [0, height] × across [0, depth], or a cylinder of column.radius and column.height "
+       "standing in the middle of the bed (no walls: an axisymmetric collapse)"},
+      {"column", "depth", &Case::depth, Computed{"required when case.dimension = 3 and shape = \"box\""}, "m", 0.0, 1e3,
+       false, false, {}, "3D box: the column's extent across the bed (z)"},
+      {"column", "radius", &Case::radius, Computed{"required when shape = \"cylinder\""}, "m", 0.0, 1e3, false, false,
+       {}, "cylinder: the column's radius"},
       // [bed]
       {"bed", "inclination", &Case::inclination, 0.0, "deg", 0.0, 80.0, false, false, {},
        "bed angle θ from the horizontal; material runs down the slope"},
@@ -88,6 +97,12 @@ const std::vector<Spec>& schema() {
        "height of the back wall (and front wall)"},
       {"bed", "front_wall", &Case::front_wall, false, "", -inf, inf, false, false, {},
        "close the column's front with a wall too (a box: the column at rest)"},
+      {"bed", "width", &Case::bed_width, Computed{"column.depth (box), bed.length (cylinder)"}, "m", 0.0, 1e4, false,
+       false, {}, "3D: the bed's extent across (z from 0); the box column lies in its middle"},
+      {"bed", "side_walls", &Case::side_walls, Computed{"true for a box, false for a cylinder"}, "", -inf, inf, false,
+       false, {}, "3D: walls along both edges of the bed (z = 0 and z = bed.width): a channel"},
+      {"bed", "side_wall_condition", &Case::side_condition, "free-slip", "", -inf, inf, false, false,
+       {"no-slip", "free-slip", "friction"}, "3D: the side walls' condition (friction: bed.friction_angle)"},
       // [numerics]
       {"numerics", "particle_spacing", &Case::particle_spacing, Required{}, "m", 0.0, inf, true, false, {},
        "initial particle spacing Δx"},
@@ -295,6 +310,7 @@ class Loader {
       }
     }
     for (const Spec* spec : computed) compute_default(c, *spec);
+    parse_choices(c);
     check_consistency(c);
     fill_resolved(c);
     return c;
@@ -374,6 +390,9 @@ class Loader {
     if (key == "case.name") {
       c.name = std::filesystem::path(source_).stem().string();
       if (c.name.empty()) c.name = "case";
+    } else if (key == "column.width") {
+      if (c.shape != "cylinder") fail(s.section, s.key, "missing; required, " + allowed_text(s) + " — " + s.doc);
+      c.width = 2.0 * c.radius;  // radius is given (else its own default fails below)
     } else if (key == "column.k0") {
       c.k0 = 1.0 - std::sin(c.friction_angle * M_PI / 180.0);
     } else if (key == "bed.length") {
@@ -396,6 +415,17 @@ class Loader {
         const double p_base = c.density * g * std::cos(c.inclination * M_PI / 180.0) * c.height;
         c.eta_max = (m.kappa + m.alpha_phi * p_base) / (2.0 * 2.0 * std::sqrt(g / c.height));
       }
+    } else if (key == "column.depth") {
+      if (c.dimension == 3 && c.shape == "box")
+        fail(s.section, s.key, "missing; required when case.dimension = 3 and column.shape = \"box\", " + allowed_text(s));
+      c.depth = 0.0;
+    } else if (key == "column.radius") {
+      if (c.shape == "cylinder") fail(s.section, s.key, "missing; required when column.shape = \"cylinder\", " + allowed_text(s));
+      c.radius = 0.0;
+    } else if (key == "bed.width") {
+      c.bed_width = c.dimension == 3 ? (c.shape == "cylinder" ? c.length : c.depth) : 0.0;
+    } else if (key == "bed.side_walls") {
+      c.side_walls = c.dimension == 3 && c.shape == "box";
     } else if (key == "numerics.eta_min") {
       // eta_max is computed before eta_min when both are defaults (schema order)
       c.eta_min = 1e-3 * c.eta_max;
@@ -415,21 +445,44 @@ class Loader {
     if (c.dilatancy_angle > c.friction_angle)
       fail("material", "dilatancy_angle", fmt::format("{} deg exceeds friction_angle = {} deg; allowed: 0 <= ψ <= φ",
                                                       c.dilatancy_angle, c.friction_angle));
+    if (c.dimension == 2) {
+      for (const char* k : {"shape", "depth", "radius"})
+        if (k == std::string("shape") ? c.shape != "box" : (k == std::string("depth") ? c.depth : c.radius) > 0.0)
+          fail("column", k, "is for 3D only; allowed: set case.dimension = 3, or leave the key out in 2D");
+    }
+    if (c.dimension == 3 && c.shape == "box" && !(c.depth > 0.0))
+      fail("column", "depth", "is 0; allowed: 0 < value <= 1000 [m] (required when case.dimension = 3)");
+    if (c.shape == "cylinder" && !(c.radius > 0.0))
+      fail("column", "radius", "is 0; allowed: 0 < value <= 1000 [m] (required when column.shape = \"cylinder\")");
+    if (c.setup == "simple_shear" && c.dimension == 3 && c.shape != "box")
+      fail("column", "shape", "\"" + c.shape + "\" is not allowed for setup = \"simple_shear\"; allowed: \"box\"");
     const double dx = c.particle_spacing;
-    const double min_extent = std::min(c.width, c.height);
+    double min_extent = std::min(c.width, c.height);
+    if (c.dimension == 3) min_extent = std::min(min_extent, c.column_across());
     if (dx > min_extent / 4.0)
       fail("numerics", "particle_spacing", fmt::format("{} m leaves fewer than 4 particles across the column "
                                                        "({} m); allowed: value <= {} m", dx, min_extent, min_extent / 4.0));
-    const double cells = (c.length + 2 * c.wall_height) * c.wall_height / (dx * dx);
+    double cells = (c.length + 2 * c.wall_height) * c.wall_height / (dx * dx);
+    if (c.dimension == 3) cells *= (c.bed_width + 6 * dx) / dx;
     if (cells > 5e7)
       fail("numerics", "particle_spacing", fmt::format("{} m would need about {:.2g} particles; allowed: at most 5e7", dx, cells));
     auto near_integer = [](double v) { return std::abs(v - std::round(v)) < 1e-6 * std::max(1.0, v); };
     if (!near_integer(c.width / dx) || !near_integer(c.height / dx))
       fail("numerics", "particle_spacing", fmt::format("{} m does not divide column.width = {} m and column.height = {} m "
                                                        "into whole particles", dx, c.width, c.height));
+    if (c.dimension == 3 && c.shape == "box" && !near_integer(c.depth / dx))
+      fail("numerics", "particle_spacing", fmt::format("{} m does not divide column.depth = {} m into whole particles", dx, c.depth));
+    if (c.dimension == 3 && c.side_walls && !near_integer(c.bed_width / dx))
+      fail("numerics", "particle_spacing", fmt::format("{} m does not divide bed.width = {} m into whole particles "
+                                                       "(the side walls stand at its edges)", dx, c.bed_width));
     if (c.setup == "collapse") {
       if (c.length < c.width)
         fail("bed", "length", fmt::format("{} m is shorter than column.width = {} m; allowed: value >= column.width", c.length, c.width));
+      if (c.dimension == 3 && c.bed_width < c.column_across() - 1e-9 * c.bed_width)
+        fail("bed", "width", fmt::format("{} m is narrower than the column ({} m across); allowed: value >= {} m", c.bed_width,
+                                         c.column_across(), c.column_across()));
+      if (c.dimension == 3 && c.shape == "cylinder" && c.length < c.width)
+        fail("bed", "length", fmt::format("{} m is shorter than the cylinder's diameter {} m", c.length, c.width));
       if (c.wall_height < c.height)
         fail("bed", "wall_height", fmt::format("{} m is lower than column.height = {} m; allowed: value >= column.height", c.wall_height, c.height));
     }
@@ -454,6 +507,21 @@ class Loader {
       fail(c.setup == "collapse" ? "column" : "shear", "k0",
            fmt::format("{} puts the initial stress outside the Drucker–Prager cone for friction_angle = {} deg; "
                        "allowed: a K₀ closer to 1", k0, c.friction_angle));
+  }
+
+  // The choices as enums, once: hot code never compares strings.
+  static void parse_choices(Case& c) {
+    auto condition = [](const std::string& v) {
+      return v == "free-slip" ? BedCondition::free_slip : v == "friction" ? BedCondition::friction : BedCondition::no_slip;
+    };
+    c.setup_kind = c.setup == "simple_shear" ? Setup::simple_shear : Setup::collapse;
+    c.bed_condition = condition(c.condition);
+    c.side_wall_condition = condition(c.side_condition);
+    c.column_shape = c.shape == "cylinder" ? ColumnShape::cylinder : ColumnShape::box;
+    c.kernel_type = parse_kernel(c.kernel);
+    c.diffusion_model = parse_diffusion(c.diffusion);
+    c.corrected_gradient = c.velocity_gradient == "corrected";
+    c.summation_density = c.density_update == "summation";
   }
 
   void fill_resolved(Case& c) const {

@@ -7,7 +7,14 @@
 
 #include <toml++/toml.h>
 
+#include "material/diffusion.hpp"
+#include "sph/kernel.hpp"
+
 namespace gransph {
+
+enum class Setup { collapse, simple_shear };
+enum class BedCondition { no_slip, free_slip, friction };
+enum class ColumnShape { box, cylinder };
 
 struct Case {
   std::string file;      // where it came from
@@ -15,6 +22,7 @@ struct Case {
 
   // [case]
   std::string name, setup;  // setup: "collapse" | "simple_shear"
+  int dimension;            // 2 (plane strain) or 3
   double end_time, output_interval;
   bool stop_at_rest;
   double rest_speed, rest_duration;
@@ -23,10 +31,16 @@ struct Case {
   double density, youngs_modulus, poisson_ratio, friction_angle, dilatancy_angle, cohesion;
   // [column]
   double width, height, k0;
+  std::string shape;     // "box" | "cylinder" (3D)
+  double depth, radius;  // 3D: the box's extent across the channel; the cylinder's radius
   // [bed]
   double inclination, length, bed_friction_angle, wall_height;
   std::string condition;  // "no-slip" | "free-slip" | "friction"
   bool front_wall;
+  double bed_width;             // 3D: the bed's extent across (z)
+  bool side_walls;              // 3D: walls at z = 0 and z = bed_width
+  std::string side_condition;   // their condition
+
   // [numerics]
   double particle_spacing, smoothing_ratio;
   std::string kernel, diffusion, velocity_gradient, density_update;
@@ -38,8 +52,18 @@ struct Case {
   // [shear]
   double shear_rate, shear_pressure, shear_k0;
 
+  // The choices, parsed once at load (the strings above are what the file said).
+  Setup setup_kind;
+  BedCondition bed_condition, side_wall_condition;
+  ColumnShape column_shape;
+  KernelType kernel_type;
+  Diffusion diffusion_model;
+  bool corrected_gradient, summation_density;
+
   // derived
   double smoothing_length() const { return smoothing_ratio * particle_spacing; }
+  // The column's extent across in 3D (the box's depth, the cylinder's diameter).
+  double column_across() const { return column_shape == ColumnShape::cylinder ? 2.0 * radius : depth; }
 };
 
 using Overrides = std::vector<std::pair<std::string, std::string>>;  // "section.key", "value"

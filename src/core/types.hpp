@@ -1,24 +1,35 @@
 #pragma once
-// Shared vocabulary: the spatial dimension, vector and tensor aliases, particle kinds.
-// Only the files that must know the dimension (kernels, geometry, these aliases) use `dim`.
+// Shared vocabulary: vector and tensor types of a spatial dimension Dim (2: plane strain, 3),
+// particle kinds. The solver is a template on Dim, instantiated for 2 and 3 (case.dimension).
 #include <Eigen/Dense>
 #include <cstdint>
 
 namespace gransph {
 
-constexpr int dim = 2;  // plane strain; 3D later changes this and the geometry builders
-
-using Vec = Eigen::Matrix<double, dim, 1>;
-using Mat = Eigen::Matrix<double, dim, dim>;  // in-plane tensors: velocity gradient
-using Tensor3 = Eigen::Matrix3d;              // full stress/strain-rate tensor (σ_zz tracked)
+template <int Dim>
+using Vec = Eigen::Matrix<double, Dim, 1>;
+template <int Dim>
+using Mat = Eigen::Matrix<double, Dim, Dim>;  // tensors of the dimension: velocity gradient
+using Tensor3 = Eigen::Matrix3d;              // full stress/strain-rate tensor (2D: σ_zz tracked)
 
 enum class Kind : std::uint8_t { material = 0, boundary = 1 };
 
-// Embed an in-plane tensor into 3×3 (plane strain: zz and out-of-plane components zero).
-inline Tensor3 embed(const Mat& m) {
-  Tensor3 t = Tensor3::Zero();
-  t.topLeftCorner<dim, dim>() = m;
-  return t;
+// A tensor of the dimension as 3×3 (plane strain: the zz and out-of-plane components zero).
+template <int Dim>
+inline Tensor3 embed(const Mat<Dim>& m) {
+  if constexpr (Dim == 3) {
+    return m;
+  } else {
+    Tensor3 t = Tensor3::Zero();
+    t.template topLeftCorner<Dim, Dim>() = m;
+    return t;
+  }
+}
+
+// The components of σ that act in the dimension's space (the in-plane part in 2D).
+template <int Dim>
+inline Mat<Dim> in_space(const Tensor3& t) {
+  return t.template topLeftCorner<Dim, Dim>();
 }
 
 }  // namespace gransph

@@ -16,7 +16,8 @@ namespace {
 struct BulkExtent {
   double begin, end;
 };
-BulkExtent bulk_extent(const Particles& p, double gap) {
+template <int Dim>
+BulkExtent bulk_extent(const Particles<Dim>& p, double gap) {
   std::vector<double> xs(p.n_material);
   for (std::size_t a = 0; a < p.n_material; ++a) xs[a] = p.x[a].x();
   std::sort(xs.begin(), xs.end());
@@ -41,9 +42,11 @@ bool is_stress_free(const StressFreeTest& t, const Tensor3& sigma) {
   return sigma.trace() >= t.apex_I1 - t.tolerance;
 }
 
-double front_position(const Particles& p, double dx, double gap) { return bulk_extent(p, gap).end + 0.5 * dx; }
+template <int Dim>
+double front_position(const Particles<Dim>& p, double dx, double gap) { return bulk_extent(p, gap).end + 0.5 * dx; }
 
-FrameDiagnostics measure(const Particles& p, double time, double dx, double gap, double initial_front,
+template <int Dim>
+FrameDiagnostics measure(const Particles<Dim>& p, double time, double dx, double gap, double initial_front,
                          const StressFreeTest& stress_free) {
   FrameDiagnostics d;
   d.time = time;
@@ -71,23 +74,32 @@ FrameDiagnostics measure(const Particles& p, double time, double dx, double gap,
   return d;
 }
 
-std::vector<ProfilePoint> deposit_profile(const Particles& p, const Kernel& W, double dx, double gap) {
+template <int Dim>
+std::vector<ProfilePoint> deposit_profile(const Particles<Dim>& p, const Kernel& W, double dx, double gap) {
   const double end = bulk_extent(p, gap).end, support = W.support();
   // The colour function's sources: the particles from the back wall to the front, and their
   // mirror images across the bed (y = 0) and the back wall (x = 0) within the kernel's support.
+  // In 3D the contour is taken in the plane z = z_c, the material's mean z (the channel's or the
+  // cylinder's mid-plane), from the particles within the support of it.
   struct Source {
-    double x, y, V;
+    double x, y, dz, V;
   };
+  double z_c = 0.0;
+  if constexpr (Dim == 3) {
+    for (std::size_t a = 0; a < p.n_material; ++a) z_c += p.x[a].z();
+    if (p.n_material > 0) z_c /= static_cast<double>(p.n_material);
+  }
   std::vector<Source> src;
   double y_top = 0.0;
   for (std::size_t a = 0; a < p.n_material; ++a) {
     const double x = p.x[a].x(), y = p.x[a].y(), V = p.mass[a] / p.rho[a];
-    if (x > end || x < 0.0) continue;
+    const double dz = Dim == 3 ? p.x[a][Dim - 1] - z_c : 0.0;
+    if (x > end || x < 0.0 || std::abs(dz) >= support) continue;
     y_top = std::max(y_top, y);
-    src.push_back({x, y, V});
-    if (y < support) src.push_back({x, -y, V});
-    if (x < support) src.push_back({-x, y, V});
-    if (x < support && y < support) src.push_back({-x, -y, V});
+    src.push_back({x, y, dz, V});
+    if (y < support) src.push_back({x, -y, dz, V});
+    if (x < support) src.push_back({-x, y, dz, V});
+    if (x < support && y < support) src.push_back({-x, -y, dz, V});
   }
   std::sort(src.begin(), src.end(), [](const Source& a, const Source& b) { return a.x < b.x; });
   auto by_x = [](const Source& s, double x) { return s.x < x; };
@@ -101,7 +113,8 @@ std::vector<ProfilePoint> deposit_profile(const Particles& p, const Kernel& W, d
     const auto last = std::lower_bound(first, src.end(), x + support, by_x);
     auto c = [&](double y) {
       double sum = 0.0;
-      for (auto b = first; b != last; ++b) sum += b->V * W.W(std::hypot(x - b->x, y - b->y));
+      for (auto b = first; b != last; ++b)
+        sum += b->V * W.W(Dim == 3 ? std::hypot(x - b->x, y - b->y, b->dz) : std::hypot(x - b->x, y - b->y));
       return sum;
     };
     // From above the highest particle down to the first grid point inside the material.
@@ -119,7 +132,8 @@ std::vector<ProfilePoint> deposit_profile(const Particles& p, const Kernel& W, d
   return out;
 }
 
-ShearDiagnostics measure_shear(const Particles& p, double shear_strain) {
+template <int Dim>
+ShearDiagnostics measure_shear(const Particles<Dim>& p, double shear_strain) {
   ShearDiagnostics d{shear_strain, 0, 0, 0, 0, 0, 0, 0};
   const double n = static_cast<double>(p.n_material);
   for (std::size_t a = 0; a < p.n_material; ++a) {
@@ -135,5 +149,14 @@ ShearDiagnostics measure_shear(const Particles& p, double shear_strain) {
   }
   return d;
 }
+
+#define GRANSPH_DIAGNOSTICS(D)                                                                              \
+  template double front_position(const Particles<D>&, double, double);                                     \
+  template FrameDiagnostics measure(const Particles<D>&, double, double, double, double, const StressFreeTest&); \
+  template std::vector<ProfilePoint> deposit_profile(const Particles<D>&, const Kernel&, double, double);   \
+  template ShearDiagnostics measure_shear(const Particles<D>&, double);
+GRANSPH_DIAGNOSTICS(2)
+GRANSPH_DIAGNOSTICS(3)
+#undef GRANSPH_DIAGNOSTICS
 
 }  // namespace gransph

@@ -40,10 +40,12 @@ bool is_stress_free(const StressFreeTest& t, const Tensor3& sigma);
 // The front: the farthest material particle of the bulk — the largest group of particles along
 // the bed with no gap wider than `gap` between neighbours (particles beyond such a gap have left
 // the bulk). Returned as the particle's outer edge, x + Δx/2.
-double front_position(const Particles& p, double dx, double gap);
+template <int Dim>
+double front_position(const Particles<Dim>& p, double dx, double gap);
 
-// `initial_front` is the front at t = 0; kinetic energy per unit thickness (J/m in 2D).
-FrameDiagnostics measure(const Particles& p, double time, double dx, double gap, double initial_front,
+// `initial_front` is the front at t = 0; kinetic energy per unit thickness in 2D (J/m), in J in 3D.
+template <int Dim>
+FrameDiagnostics measure(const Particles<Dim>& p, double time, double dx, double gap, double initial_front,
                          const StressFreeTest& stress_free);
 
 struct ProfilePoint {
@@ -57,14 +59,16 @@ struct ProfilePoint {
 // interpolated linearly between grid points; 0 where c < ½ at every height (no material). The
 // bed and the back wall are walls, not free surfaces: the particles are mirrored across them,
 // so the contour does not bend down along them (the top of a layer one particle thick stands at
-// its thickness Δx). The highest particle per Δx bin, used before, zig-zagged by Δx at thin
+// its thickness Δx). In 3D: in the material's mid-plane z = mean z. The highest particle per Δx bin, used before, zig-zagged by Δx at thin
 // fronts, where columns hold one particle or none.
-std::vector<ProfilePoint> deposit_profile(const Particles& p, const Kernel& W, double dx, double gap);
+template <int Dim>
+std::vector<ProfilePoint> deposit_profile(const Particles<Dim>& p, const Kernel& W, double dx, double gap);
 
 struct ShearDiagnostics {
   double shear_strain, shear_stress, sigma_xx, sigma_yy, sigma_zz, I1, sqrt_J2, plastic_strain;
 };
 // Averages over the material block.
-ShearDiagnostics measure_shear(const Particles& p, double shear_strain);
+template <int Dim>
+ShearDiagnostics measure_shear(const Particles<Dim>& p, double shear_strain);
 
 }  // namespace gransph

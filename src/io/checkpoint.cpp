@@ -20,8 +20,10 @@ constexpr std::size_t header_size = 8 + 4 + 4 + 8 + 8;
 
 // Arrays stored as raw bytes: scalars and Eigen's fixed-size matrices (plain doubles, no padding).
 template <class T>
-constexpr bool plain_data = std::is_trivially_copyable_v<T> || std::is_same_v<T, Vec> || std::is_same_v<T, Tensor3>;
-static_assert(sizeof(Vec) == dim * sizeof(double) && sizeof(Tensor3) == 9 * sizeof(double));
+constexpr bool plain_data = std::is_trivially_copyable_v<T> || std::is_same_v<T, Vec<2>> ||
+                            std::is_same_v<T, Vec<3>> || std::is_same_v<T, Tensor3>;
+static_assert(sizeof(Vec<2>) == 2 * sizeof(double) && sizeof(Vec<3>) == 3 * sizeof(double) &&
+              sizeof(Tensor3) == 9 * sizeof(double));
 
 class Writer {
  public:
@@ -150,7 +152,8 @@ std::filesystem::path checkpoint_path(const std::filesystem::path& out_dir, int 
   return out_dir / (slot == 0 ? "checkpoint_A.bin" : "checkpoint_B.bin");
 }
 
-void write_checkpoint(const std::filesystem::path& file, const Checkpoint& ck) {
+template <int Dim>
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint<Dim>& ck) {
   Writer w;
   w.pod(ck.case_hash);
   w.pod(ck.time);
@@ -167,11 +170,11 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& ck) {
   for (const auto& [t, f] : ck.pvd_frames) w.pod(t), w.str(f);
   w.str(ck.diagnostics_csv);
   w.str(ck.shear_csv);
-  const Particles& p = ck.particles;
+  const Particles<Dim>& p = ck.particles;
+  w.pod<std::int32_t>(Dim);
   w.pod<std::uint64_t>(p.size());
   w.pod<std::uint64_t>(p.n_material);
-  w.vec(p.x), w.vec(p.u), w.vec(p.mass), w.vec(p.rho), w.vec(p.sigma), w.vec(p.id), w.vec(p.normal);
-  w.vec(p.x0), w.vec(p.a), w.vec(p.plastic_strain), w.vec(p.eta), w.vec(p.strain_rate_norm);
+  Particles<Dim>::for_each_field(p, [&](const char*, const auto& v, FieldRange) { w.vec(v); });
 
   const std::string& payload = w.bytes();
   std::string out(magic, sizeof magic);
@@ -185,7 +188,8 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& ck) {
   write_file_atomically(file, out);
 }
 
-Checkpoint read_checkpoint(const std::filesystem::path& file, std::uint64_t expected_case_hash) {
+template <int Dim>
+Checkpoint<Dim> read_checkpoint(const std::filesystem::path& file, std::uint64_t expected_case_hash) {
   const std::string name = file.string();
   std::ifstream in(file, std::ios::binary);
   if (!in) throw CheckpointError(name, std::string("cannot read: ") + std::strerror(errno));
@@ -209,7 +213,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, std::uint64_t expe
   if (fnv1a64(payload, length) != checksum) throw CheckpointError(name, "damaged: checksum mismatch");
 
   Reader r(name, payload, length);
-  Checkpoint ck;
+  Checkpoint<Dim> ck;
   ck.case_hash = r.pod<std::uint64_t>();
   if (expected_case_hash != 0 && ck.case_hash != expected_case_hash)
     throw CheckpointError(name, fmt::format("written for a different case (case hash {:016x}, this case {:016x}): "
@@ -233,19 +237,25 @@ Checkpoint read_checkpoint(const std::filesystem::path& file, std::uint64_t expe
   }
   ck.diagnostics_csv = r.str();
   ck.shear_csv = r.str();
-  Particles& p = ck.particles;
+  Particles<Dim>& p = ck.particles;
+  const auto dim = r.pod<std::int32_t>();
+  if (dim != Dim) throw CheckpointError(name, fmt::format("written by a {}D run, this case is {}D", dim, Dim));
   const auto n = r.pod<std::uint64_t>();
   const auto nm = r.pod<std::uint64_t>();
   if (nm > n || n > length) throw CheckpointError(name, "damaged: particle counts");
   p.n_material = nm;
-  r.vec(p.x, n, "x"), r.vec(p.u, n, "u"), r.vec(p.mass, n, "mass"), r.vec(p.rho, n, "rho");
-  r.vec(p.sigma, n, "sigma"), r.vec(p.id, n, "id"), r.vec(p.normal, n, "normal");
-  r.vec(p.x0, nm, "x0"), r.vec(p.a, nm, "a"), r.vec(p.plastic_strain, nm, "plastic_strain");
-  r.vec(p.eta, nm, "eta"), r.vec(p.strain_rate_norm, nm, "strain_rate_norm");
+  Particles<Dim>::for_each_field(p, [&](const char* field, auto& v, FieldRange range) {
+    r.vec(v, range == FieldRange::all ? n : nm, field);
+  });
   if (!r.at_end()) throw CheckpointError(name, "damaged: trailing bytes after the payload");
   if (ck.frames < 0 || ck.next_frame < 0 || static_cast<std::uint64_t>(ck.frames) != n_frames)
     throw CheckpointError(name, "damaged: frame bookkeeping");
   return ck;
 }
+
+template void write_checkpoint(const std::filesystem::path&, const Checkpoint<2>&);
+template void write_checkpoint(const std::filesystem::path&, const Checkpoint<3>&);
+template Checkpoint<2> read_checkpoint(const std::filesystem::path&, std::uint64_t);
+template Checkpoint<3> read_checkpoint(const std::filesystem::path&, std::uint64_t);
 
 }  // namespace gransph

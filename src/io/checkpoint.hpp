@@ -8,7 +8,8 @@
 //   u32       reserved (0)
 //   u64       payload length in bytes
 //   u64       FNV-1a 64 of the payload
-//   payload   see checkpoint.cpp (write_payload)
+//   payload   see checkpoint.cpp (write_checkpoint): bookkeeping, then the dimension and every
+//             field of the particle registry (Particles::for_each_field) in its order
 // Written atomically (complete or absent); the newest two are kept (checkpoint_A.bin / _B.bin).
 #include <cstdint>
 #include <filesystem>
@@ -21,8 +22,10 @@
 
 namespace gransph {
 
-constexpr std::uint32_t checkpoint_format_version = 1;
+// 2: the dimension in the payload, no strain_rate_norm (issue 11).
+constexpr std::uint32_t checkpoint_format_version = 2;
 
+template <int Dim>
 struct Checkpoint {
   std::uint64_t case_hash = 0;  // case_hash() of the case that wrote it
   // integrator
@@ -38,7 +41,7 @@ struct Checkpoint {
   std::string stop_reason;
   std::vector<std::pair<double, std::string>> pvd_frames;  // (time, relative file)
   std::string diagnostics_csv, shear_csv;
-  Particles particles;
+  Particles<Dim> particles;
 };
 
 // FNV-1a 64 over a byte range (chainable through `seed`).
@@ -49,11 +52,13 @@ std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t seed = 1469
 std::uint64_t case_hash(const Case& c);
 
 // Serialises and writes atomically; throws Error naming the file on failure.
-void write_checkpoint(const std::filesystem::path& file, const Checkpoint& ck);
+template <int Dim>
+void write_checkpoint(const std::filesystem::path& file, const Checkpoint<Dim>& ck);
 
 // Reads and checks magic, version, length, checksum and (expected_case_hash != 0) the case.
 // Throws CheckpointError naming the file and what is wrong.
-Checkpoint read_checkpoint(const std::filesystem::path& file, std::uint64_t expected_case_hash);
+template <int Dim>
+Checkpoint<Dim> read_checkpoint(const std::filesystem::path& file, std::uint64_t expected_case_hash);
 
 // The two checkpoint slots in an output folder.
 std::filesystem::path checkpoint_path(const std::filesystem::path& out_dir, int slot);  // slot 0: A, 1: B

@@ -38,15 +38,20 @@ vtkNew<vtkDoubleArray> double_array(const char* name, int components, vtkIdType 
 }
 }  // namespace
 
-void write_vtu(const std::filesystem::path& path, const Particles& p, const FrameInfo& info) {
-  static_assert(dim == 2, "the world-frame rotation is written for 2D");
+template <int Dim>
+void write_vtu(const std::filesystem::path& path, const Particles<Dim>& p, const FrameInfo& info) {
   const auto n = static_cast<vtkIdType>(p.size());
   const double th = info.inclination_deg * M_PI / 180.0;
-  // Bed frame → world: the bed's x axis points down the slope, (cos θ, −sin θ).
+  // Bed frame → world: the bed's x axis points down the slope, (cos θ, −sin θ); z across is z.
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   R(0, 0) = std::cos(th), R(0, 1) = std::sin(th);
   R(1, 0) = -std::sin(th), R(1, 1) = std::cos(th);
-  const Eigen::Matrix2d R2 = R.topLeftCorner<2, 2>();
+  const Mat<Dim> Rd = R.topLeftCorner<Dim, Dim>();
+  // A vector of the dimension in the world frame, as three components (z = 0 in 2D).
+  auto world = [&](const Vec<Dim>& v) {
+    const Vec<Dim> w = Rd * v;
+    return Eigen::Vector3d(w.x(), w.y(), Dim == 3 ? w[Dim - 1] : 0.0);
+  };
 
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -68,11 +73,11 @@ void write_vtu(const std::filesystem::path& path, const Particles& p, const Fram
 
   for (vtkIdType i = 0; i < n; ++i) {
     const bool mat = p.is_material(static_cast<std::size_t>(i));
-    const Eigen::Vector2d x = R2 * p.x[i];
-    points->SetPoint(i, x.x(), x.y(), 0.0);
-    const Eigen::Vector2d u = mat ? Eigen::Vector2d(R2 * p.u[i]) : Eigen::Vector2d::Zero();
-    velocity->SetTuple3(i, u.x(), u.y(), 0.0);
-    speed->SetValue(i, u.norm());
+    const Eigen::Vector3d x = world(p.x[i]);
+    points->SetPoint(i, x.x(), x.y(), x.z());
+    const Eigen::Vector3d u = mat ? world(p.u[i]) : Eigen::Vector3d::Zero();
+    velocity->SetTuple3(i, u.x(), u.y(), u.z());
+    speed->SetValue(i, Dim == 3 ? u.norm() : u.template head<2>().norm());
     plastic->SetValue(i, mat ? p.plastic_strain[i] : 0.0);
     const Eigen::Matrix3d s = R * p.sigma[i] * R.transpose();
     const double st[6] = {s(0, 0), s(1, 1), s(2, 2), s(0, 1), s(1, 2), s(0, 2)};
@@ -80,8 +85,8 @@ void write_vtu(const std::filesystem::path& path, const Particles& p, const Fram
     pressure->SetValue(i, -s.trace() / 3.0);
     density->SetValue(i, p.rho[i]);
     eta->SetValue(i, mat ? p.eta[i] : 0.0);
-    const Eigen::Vector2d d = mat ? Eigen::Vector2d(R2 * (p.x[i] - p.x0[i])) : Eigen::Vector2d::Zero();
-    displacement->SetTuple3(i, d.x(), d.y(), 0.0);
+    const Eigen::Vector3d d = mat ? world(p.x[i] - p.x0[i]) : Eigen::Vector3d::Zero();
+    displacement->SetTuple3(i, d.x(), d.y(), d.z());
     kind->SetValue(i, mat ? 0 : 1);
     id->SetValue(i, p.id[i]);
   }
@@ -116,6 +121,7 @@ void write_vtu(const std::filesystem::path& path, const Particles& p, const Fram
   field("TimeValue", info.time);
   field("particle_spacing", info.particle_spacing);
   field("inclination", info.inclination_deg);
+  if (Dim == 3) field("dimension", 3.0);
 
   const auto tmp = temporary_name(path);
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
@@ -152,6 +158,9 @@ void write_vtu(const std::filesystem::path& path, const Particles& p, const Fram
   }
   commit_file(tmp, path);
 }
+
+template void write_vtu(const std::filesystem::path&, const Particles<2>&, const FrameInfo&);
+template void write_vtu(const std::filesystem::path&, const Particles<3>&, const FrameInfo&);
 
 void PvdFile::add(double time, const std::string& relative_file) {
   frames_.emplace_back(time, relative_file);

@@ -15,7 +15,9 @@ struct FrameInfo {
   double inclination_deg;  // the bed frame is rotated by −θ into the world frame
 };
 
-void write_vtu(const std::filesystem::path& path, const Particles& p, const FrameInfo& info);
+// 3D frames carry the field `dimension` = 3 (2D frames, as before, none).
+template <int Dim>
+void write_vtu(const std::filesystem::path& path, const Particles<Dim>& p, const FrameInfo& info);
 
 class PvdFile {
  public:

@@ -8,13 +8,14 @@
 
 namespace gransph {
 
-void Particles::add(const Vec& pos, double m, double density, const Tensor3& stress, Kind kind,
-                    const Vec& wall_normal) {
+template <int Dim>
+void Particles<Dim>::add(const V& pos, double m, double density, const Tensor3& stress, Kind kind,
+                         const V& wall_normal) {
   // Material first: a material particle may only be added before any boundary particle.
   if (kind == Kind::material && n_material != size())
     throw Error("internal: material particles must be added before boundary particles");
   x.push_back(pos);
-  u.push_back(Vec::Zero());
+  u.push_back(V::Zero());
   mass.push_back(m);
   rho.push_back(density);
   sigma.push_back(stress);
@@ -23,11 +24,17 @@ void Particles::add(const Vec& pos, double m, double density, const Tensor3& str
   if (kind == Kind::material) {
     ++n_material;
     x0.push_back(pos);
-    a.push_back(Vec::Zero());
+    a.push_back(V::Zero());
     plastic_strain.push_back(0.0);
     eta.push_back(0.0);
-    strain_rate_norm.push_back(0.0);
   }
+}
+
+template <int Dim>
+bool Particles<Dim>::consistent() const {
+  bool ok = n_material <= size();
+  for_each_field(*this, [&](const char*, const auto& v, FieldRange r) { ok = ok && v.size() == count(r); });
+  return ok;
 }
 
 namespace {
@@ -44,25 +51,17 @@ void permute(std::vector<T>& v, const std::uint32_t* order, std::size_t n, std::
 }
 }  // namespace
 
-void Particles::reorder(const std::vector<std::uint32_t>& order, std::vector<double>& scratch) {
+template <int Dim>
+void Particles<Dim>::reorder(const std::vector<std::uint32_t>& order, std::vector<double>& scratch) {
   assert(order.size() == size());
   for (std::size_t k = 0; k < order.size(); ++k)
     if ((k < n_material) != (order[k] < n_material))
       throw Error("internal: reorder would mix material and boundary particles");
-  const std::size_t n = order.size();
-  permute(x, order.data(), n, scratch);
-  permute(u, order.data(), n, scratch);
-  permute(mass, order.data(), n, scratch);
-  permute(rho, order.data(), n, scratch);
-  permute(sigma, order.data(), n, scratch);
-  permute(id, order.data(), n, scratch);
-  permute(normal, order.data(), n, scratch);
   // The permutation maps the material range onto itself: its first n_material entries.
-  permute(x0, order.data(), n_material, scratch);
-  permute(a, order.data(), n_material, scratch);
-  permute(plastic_strain, order.data(), n_material, scratch);
-  permute(eta, order.data(), n_material, scratch);
-  permute(strain_rate_norm, order.data(), n_material, scratch);
+  for_each_field(*this, [&](const char*, auto& v, FieldRange r) { permute(v, order.data(), count(r), scratch); });
 }
+
+template struct Particles<2>;
+template struct Particles<3>;
 
 }  // namespace gransph

@@ -1,6 +1,11 @@
 #pragma once
 // Structure-of-arrays particle storage. Material particles occupy [0, n_material), boundary
 // (dummy) particles [n_material, size()). Positions and vectors are in the bed-aligned frame.
+//
+// The field registry: every per-particle array is declared once, in `for_each_field`, with its
+// name and whether every particle or only the material ones have it. Reordering, checkpoints and
+// the restore-shape check all walk that list, so a new field is one line there (and its
+// initial value in `add`).
 #include <cstdint>
 #include <vector>
 
@@ -8,33 +13,51 @@
 
 namespace gransph {
 
+enum class FieldRange { all, material };
+
+template <int Dim>
 struct Particles {
+  using V = Vec<Dim>;
   std::size_t n_material = 0;
 
   // every particle
-  std::vector<Vec> x, u;          // position, velocity
+  std::vector<V> x, u;            // position, velocity
   std::vector<double> mass, rho;  // mass, density
   std::vector<Tensor3> sigma;     // Cauchy stress, tension positive
   std::vector<std::int64_t> id;   // stable identity over reordering
-  std::vector<Vec> normal;        // boundary: wall normal into the material; material: unused
+  std::vector<V> normal;          // boundary: wall normal into the material; material: unused
 
   // material state
-  std::vector<Vec> x0, a;                // initial position (for displacement), acceleration
-  std::vector<double> plastic_strain;    // accumulated equivalent plastic strain ε̄_p
-  std::vector<double> eta;               // diffusion coefficient used in the last step [Pa s]
-  std::vector<double> strain_rate_norm;  // |ε̇| of the last step [1/s]
+  std::vector<V> x0, a;                // initial position (for displacement), acceleration
+  std::vector<double> plastic_strain;  // accumulated equivalent plastic strain ε̄_p
+  std::vector<double> eta;             // diffusion coefficient used in the last step [Pa s]
+
+  // The registry: f(name, array, range) for every field, in checkpoint order.
+  template <class Self, class F>
+  static void for_each_field(Self& p, F&& f) {
+    f("x", p.x, FieldRange::all), f("u", p.u, FieldRange::all), f("mass", p.mass, FieldRange::all);
+    f("rho", p.rho, FieldRange::all), f("sigma", p.sigma, FieldRange::all), f("id", p.id, FieldRange::all);
+    f("normal", p.normal, FieldRange::all);
+    f("x0", p.x0, FieldRange::material), f("a", p.a, FieldRange::material);
+    f("plastic_strain", p.plastic_strain, FieldRange::material), f("eta", p.eta, FieldRange::material);
+  }
 
   std::size_t size() const { return x.size(); }
   std::size_t n_boundary() const { return size() - n_material; }
   bool is_material(std::size_t i) const { return i < n_material; }
+  std::size_t count(FieldRange r) const { return r == FieldRange::all ? size() : n_material; }
+  // Every field holds count(its range) entries.
+  bool consistent() const;
 
-  void add(const Vec& pos, double m, double density, const Tensor3& stress, Kind kind,
-           const Vec& wall_normal = Vec::Zero());
+  void add(const V& pos, double m, double density, const Tensor3& stress, Kind kind, const V& wall_normal = V::Zero());
 
   // Permute: new position k holds old particle order[k]. The permutation must map the material
   // range onto itself (and so the boundary range onto itself). For cache locality. `scratch` is
   // kept by the caller, so there is no allocation once it is large enough.
   void reorder(const std::vector<std::uint32_t>& order, std::vector<double>& scratch);
 };
+
+extern template struct Particles<2>;
+extern template struct Particles<3>;
 
 }  // namespace gransph

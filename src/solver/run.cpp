@@ -134,25 +134,27 @@ void remove_stale_files(const fs::path& dir, const std::string& name, int first_
   }
 }
 
+template <int Dim>
 struct Loaded {
-  Checkpoint ck;
+  Checkpoint<Dim> ck;
   fs::path file;
   int slot = 0;
 };
 
 // The newest valid checkpoint in `dir`; a damaged or foreign one is reported and skipped.
-Loaded load_newest_checkpoint(const fs::path& dir, const Case& c) {
+template <int Dim>
+Loaded<Dim> load_newest_checkpoint(const fs::path& dir, const Case& c) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw Error("cannot restart: " + dir.string() + " is not a folder (the output folder of an earlier run)");
   const std::uint64_t hash = case_hash(c);
-  std::vector<Loaded> valid;
+  std::vector<Loaded<Dim>> valid;
   std::vector<std::string> problems;
   for (int slot = 0; slot < 2; ++slot) {
     const fs::path f = checkpoint_path(dir, slot);
     if (!fs::exists(f, ec)) continue;
     try {
-      valid.push_back({read_checkpoint(f, hash), f, slot});
+      valid.push_back({read_checkpoint<Dim>(f, hash), f, slot});
     } catch (const CheckpointError& e) {
       problems.push_back(e.what());
     }
@@ -207,18 +209,17 @@ class Progress {
   long last_steps_ = 0;
 };
 
-}  // namespace
-
-RunResult run_case(const Case& c, const RunOptions& options) {
+template <int Dim>
+RunResult run(const Case& c, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   RunResult result;
   result.out_dir = options.out_dir.empty() ? fs::path("output") / c.name : options.out_dir;
   const fs::path dir = result.out_dir;
 
-  std::optional<Loaded> restart;
+  std::optional<Loaded<Dim>> restart;
   if (options.restart) {
-    restart = load_newest_checkpoint(dir, c);
-    const Checkpoint& ck = restart->ck;
+    restart = load_newest_checkpoint<Dim>(dir, c);
+    const Checkpoint<Dim>& ck = restart->ck;
     const std::string ck_header = ck.diagnostics_csv.substr(0, ck.diagnostics_csv.find('\n') + 1);
     if (ck_header != diagnostics_header)
       throw Error(fmt::format("cannot restart: the checkpoint's diagnostics.csv has the columns {}, this gransph "
@@ -244,11 +245,11 @@ RunResult run_case(const Case& c, const RunOptions& options) {
     return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   };
 
-  Solver solver(c);
-  const Particles& p = solver.particles();
+  Solver<Dim> solver(c);
+  const Particles<Dim>& p = solver.particles();
   result.material_particles = p.n_material;
   result.boundary_particles = p.n_boundary();
-  const bool shear = c.setup == "simple_shear";
+  const bool shear = c.setup_kind == Setup::simple_shear;
   const double dx = c.particle_spacing;
   const double gap = solver.kernel().support();
   // Measured on the initial particles: the restored ones have moved.
@@ -266,7 +267,7 @@ RunResult run_case(const Case& c, const RunOptions& options) {
   const std::uint64_t hash = case_hash(c);
 
   if (restart) {
-    Checkpoint& ck = restart->ck;
+    Checkpoint<Dim>& ck = restart->ck;
     solver.restore({ck.time, ck.last_dt, ck.steps}, std::move(ck.particles));
     pvd = PvdFile(dir / (c.name + ".pvd"), ck.pvd_frames);
     diagnostics = ck.diagnostics_csv;
@@ -317,7 +318,7 @@ RunResult run_case(const Case& c, const RunOptions& options) {
   };
 
   auto write_checkpoint_now = [&](bool finished) {
-    Checkpoint ck;
+    Checkpoint<Dim> ck;
     ck.case_hash = hash;
     const SolverState st = solver.state();
     ck.time = st.time, ck.last_dt = st.last_dt, ck.steps = st.steps;
@@ -486,6 +487,12 @@ RunResult run_case(const Case& c, const RunOptions& options) {
     throw;
   }
   return result;
+}
+
+}  // namespace
+
+RunResult run_case(const Case& c, const RunOptions& options) {
+  return c.dimension == 3 ? run<3>(c, options) : run<2>(c, options);
 }
 
 }  // namespace gransph

@@ -13,6 +13,7 @@ namespace gransph {
 
 namespace {
 constexpr double deg = M_PI / 180.0;
+constexpr double inf = std::numeric_limits<double>::infinity();
 
 struct Stopwatch {
   double& sink;
@@ -20,31 +21,29 @@ struct Stopwatch {
   ~Stopwatch() { sink += omp_get_wtime() - start; }
 };
 
-BedCondition parse_condition(const std::string& s) {
-  if (s == "free-slip") return BedCondition::free_slip;
-  if (s == "friction") return BedCondition::friction;
-  return BedCondition::no_slip;
-}
 }  // namespace
 
-Solver::Solver(const Case& c)
+template <int Dim>
+Solver<Dim>::Solver(const Case& c)
     : case_data_(c),
       material_(DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle,
                                                c.dilatancy_angle, c.cohesion)),
-      diffusion_{parse_diffusion(c.diffusion), c.eta_min, c.eta_max},
-      kernel_(parse_kernel(c.kernel), c.smoothing_length()),
-      p_(build_particles(c, domain_)),
-      setup_(c.setup == "simple_shear" ? Setup::simple_shear : Setup::collapse),
-      condition_(parse_condition(c.condition)),
-      gravity_(c.gravity * std::sin(c.inclination * deg), -c.gravity * std::cos(c.inclination * deg)),
+      diffusion_{c.diffusion_model, c.eta_min, c.eta_max},
+      kernel_(c.kernel_type, c.smoothing_length(), Dim),
+      p_(build_particles<Dim>(c, domain_)),
+      driver_(c.setup_kind == Setup::simple_shear ? &Solver::step_prescribed_shear : &Solver::step_collapse),
+      condition_(c.bed_condition),
+      side_condition_(c.side_wall_condition),
+      gravity_(V::Zero()),
       c_p_(std::sqrt((material_.K + 4.0 / 3.0 * material_.G) / c.density)),
       h_(c.smoothing_length()),
       dx_(c.particle_spacing),
       rho0_(c.density),
       tan_bed_friction_(std::tan(c.bed_friction_angle * deg)),
-      corrected_gradient_(c.velocity_gradient == "corrected"),
-      summation_density_(c.density_update == "summation") {
-  if (setup_ == Setup::simple_shear) gravity_.setZero();
+      corrected_gradient_(c.corrected_gradient),
+      summation_density_(c.summation_density) {
+  const bool shear = c.setup_kind == Setup::simple_shear;
+  if (!shear) gravity_[0] = c.gravity * std::sin(c.inclination * deg), gravity_[1] = -c.gravity * std::cos(c.inclination * deg);
   drho_dt_.assign(p_.n_material, 0.0);
   nbr_.set_skin(neighbour_skin_ratio * kernel_.support());
   // Cell order from the start: boundary particles never move, so they stay sorted.
@@ -58,7 +57,7 @@ Solver::Solver(const Case& c)
   // The initial state: at rest, η from a zero strain rate (the upper clip), accelerations of σ⁰.
   for (std::size_t a = 0; a < p_.n_material; ++a)
     p_.eta[a] = diffusion_coefficient(diffusion_, material_, p_.sigma[a], Tensor3::Zero(), 0.0);
-  if (setup_ == Setup::simple_shear) {
+  if (shear) {
     prescribe_shear_velocity();
   } else {
     boundary_velocity();
@@ -67,17 +66,20 @@ Solver::Solver(const Case& c)
   }
 }
 
-void Solver::build_neighbours() {
+template <int Dim>
+void Solver<Dim>::build_neighbours() {
   Stopwatch sw{timers_.neighbours};
   nbr_.update(p_.x, p_.n_material, kernel_, true);
 }
 
-void Solver::update_neighbours() {
+template <int Dim>
+void Solver<Dim>::update_neighbours() {
   Stopwatch sw{timers_.neighbours};
   nbr_.update(p_.x, p_.n_material, kernel_);
 }
 
-double Solver::stable_dt() const {
+template <int Dim>
+double Solver<Dim>::stable_dt() const {
   const std::size_t n = p_.n_material;
   double umax2 = 0.0, amax2 = 0.0, eta_max = 0.0;
 #pragma omp parallel for reduction(max : umax2, amax2, eta_max)
@@ -93,75 +95,100 @@ double Solver::stable_dt() const {
   return dt;
 }
 
-void Solver::step(double dt) {
-  const std::size_t n = p_.n_material;
-  if (setup_ == Setup::simple_shear) {
-    {
-      Stopwatch sw{timers_.integration};
+template <int Dim>
+void Solver<Dim>::step_prescribed_shear(double dt) {
+  {
+    Stopwatch sw{timers_.integration};
 #pragma omp parallel for
-      for (std::size_t i = 0; i < p_.size(); ++i) p_.x[i] += dt * p_.u[i];
-    }
-    update_neighbours();
-    prescribe_shear_velocity();
-    stress_update(dt);
-  } else {
-    {
-      Stopwatch sw{timers_.integration};
-      // Kick (half) and drift (METHOD.md §4: kick–drift–kick leapfrog)
-#pragma omp parallel for
-      for (std::size_t a = 0; a < n; ++a) {
-        p_.u[a] += 0.5 * dt * p_.a[a];
-        p_.x[a] += dt * p_.u[a];
-      }
-    }
-    check_domain();
-    const int every = case_data_.reorder_interval;
-    if (every > 0 && steps_ > 0 && steps_ % every == 0) {
-      // Keep material particles in cell order for cache locality (boundary already is). The
-      // order is a function of the positions only; the list is rebuilt for the new indices.
-      {
-        Stopwatch sw{timers_.neighbours};
-        nbr_.sort_into_cells(p_.x, kernel_);
-      }
-      std::vector<std::uint32_t>& order = order_;  // kept: no allocation in the step loop
-      order.clear();
-      for (auto i : nbr_.cell_order()) if (i < n) order.push_back(i);
-      for (std::size_t i = n; i < p_.size(); ++i) order.push_back(static_cast<std::uint32_t>(i));
-      p_.reorder(order, reorder_scratch_);
-      build_neighbours();
-    } else {
-      update_neighbours();
-    }
-    boundary_velocity();
-    stress_update(dt);
-    boundary_stress();
-    accelerations();
-    {
-      Stopwatch sw{timers_.integration};
-#pragma omp parallel for
-      for (std::size_t a = 0; a < n; ++a) p_.u[a] += 0.5 * dt * p_.a[a];
-    }
+    for (std::size_t i = 0; i < p_.size(); ++i) p_.x[i] += dt * p_.u[i];
   }
+  update_neighbours();
+  prescribe_shear_velocity();
+  stress_update(dt);
   time_ += dt;
   last_dt_ = dt;
   ++steps_;
 }
 
-void Solver::prescribe_shear_velocity() {
+template <int Dim>
+void Solver<Dim>::step_collapse(double dt) {
+  kick_drift(dt);
+  neighbours();
+  boundary_velocity();
+  stress_update(dt);
+  boundary_stress();
+  accelerations();
+  kick(dt);
+  time_ += dt;
+  last_dt_ = dt;
+  ++steps_;
+}
+
+template <int Dim>
+void Solver<Dim>::kick_drift(double dt) {
+  {
+    Stopwatch sw{timers_.integration};
+    // Kick (half) and drift (METHOD.md §4: kick–drift–kick leapfrog)
+    const std::size_t n = p_.n_material;
+#pragma omp parallel for
+    for (std::size_t a = 0; a < n; ++a) {
+      p_.u[a] += 0.5 * dt * p_.a[a];
+      p_.x[a] += dt * p_.u[a];
+    }
+  }
+  check_domain();
+}
+
+template <int Dim>
+void Solver<Dim>::neighbours() {
+  const std::size_t n = p_.n_material;
+  const int every = case_data_.reorder_interval;
+  if (every > 0 && steps_ > 0 && steps_ % every == 0) {
+    // Keep material particles in cell order for cache locality (boundary already is). The
+    // order is a function of the positions only; the list is rebuilt for the new indices.
+    {
+      Stopwatch sw{timers_.neighbours};
+      nbr_.sort_into_cells(p_.x, kernel_);
+    }
+    std::vector<std::uint32_t>& order = order_;  // kept: no allocation in the step loop
+    order.clear();
+    for (auto i : nbr_.cell_order()) if (i < n) order.push_back(i);
+    for (std::size_t i = n; i < p_.size(); ++i) order.push_back(static_cast<std::uint32_t>(i));
+    p_.reorder(order, reorder_scratch_);
+    build_neighbours();
+  } else {
+    update_neighbours();
+  }
+}
+
+template <int Dim>
+void Solver<Dim>::kick(double dt) {
+  Stopwatch sw{timers_.integration};
+  const std::size_t n = p_.n_material;
+#pragma omp parallel for
+  for (std::size_t a = 0; a < n; ++a) p_.u[a] += 0.5 * dt * p_.a[a];
+}
+
+template <int Dim>
+void Solver<Dim>::prescribe_shear_velocity() {
   // u_x = γ̇ y: homogeneous simple shear of the block and its frame.
   const double rate = case_data_.shear_rate;
 #pragma omp parallel for
-  for (std::size_t i = 0; i < p_.size(); ++i) p_.u[i] = Vec(rate * p_.x[i].y(), 0.0);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    p_.u[i].setZero();
+    p_.u[i][0] = rate * p_.x[i].y();
+  }
 }
 
-void Solver::boundary_velocity() {
+template <int Dim>
+void Solver<Dim>::boundary_velocity() {
   Stopwatch sw{timers_.boundary};
   // Dummy velocity from the Shepard-interpolated material velocity ũ (Adami et al. 2012):
   // no-slip (and friction) u_d = −ũ, free-slip u_d = ũ mirrored in the wall.
   const std::size_t n = p_.n_material, N = p_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t d = n; d < N; ++d) {
-    Vec sum = Vec::Zero();
+    V sum = V::Zero();
     double wsum = 0.0;
     for (auto q = nbr_.begin(d); q < nbr_.end(d); ++q) {
       const auto b = nbr_.j(q);
@@ -173,9 +200,9 @@ void Solver::boundary_velocity() {
       p_.u[d].setZero();
       continue;
     }
-    const Vec u_tilde = sum / wsum;
-    if (condition_ == BedCondition::free_slip) {
-      const Vec& nrm = p_.normal[d];
+    const V u_tilde = sum / wsum;
+    if (condition_of(d) == BedCondition::free_slip) {
+      const V& nrm = p_.normal[d];
       p_.u[d] = u_tilde - 2.0 * u_tilde.dot(nrm) * nrm;
     } else {
       p_.u[d] = -u_tilde;
@@ -183,11 +210,12 @@ void Solver::boundary_velocity() {
   }
 }
 
-void Solver::stress_update(double dt) {
+template <int Dim>
+void Solver<Dim>::stress_update(double dt) {
   Stopwatch sw{timers_.stress};
   const std::size_t n = p_.n_material;
   const double eta0 = material_.G * dt;  // μ_e Δt (I&G 13)
-  const bool moving_walls = setup_ == Setup::simple_shear;
+  const bool moving_walls = case_data_.setup_kind == Setup::simple_shear;
   const bool summation = summation_density_;
   const double W0 = kernel_.W(0.0);
   const bool stress_diffusion = case_data_.stress_diffusion > 0.0;
@@ -203,17 +231,17 @@ void Solver::stress_update(double dt) {
   // then the stress update of each particle on its own.
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    Mat grad_u = Mat::Zero(), A = Mat::Zero();
+    M grad_u = M::Zero(), A = M::Zero();
     Tensor3 laplace_sigma = Tensor3::Zero();
     double drho = 0.0, rho_sum = summation ? p_.mass[a] * W0 : 0.0;
-    const Vec xa = p_.x[a], ua = p_.u[a];
+    const V xa = p_.x[a], ua = p_.u[a];
     const Tensor3& sigma_a = p_.sigma[a];
     for (auto q = nbr_.begin(a); q < nbr_.end(a); ++q) {
       const auto b = nbr_.j(q);
-      const Vec x_ab = xa - p_.x[b];
+      const V x_ab = xa - p_.x[b];
       const double F = nbr_.F(q);
-      const Vec gradW = F * x_ab;
-      const Vec du = p_.u[b] - ua;
+      const V gradW = F * x_ab;
+      const V du = p_.u[b] - ua;
       const double V_b = volume[b];
       grad_u.noalias() += V_b * du * gradW.transpose();
       A.noalias() -= V_b * x_ab * gradW.transpose();
@@ -230,7 +258,7 @@ void Solver::stress_update(double dt) {
       // (Adami et al. 2012): a particle sliding along the bed neither compresses nor dilates.
       // (The simple-shear frame moves with the prescribed field: its velocity is its own.)
       if (summation) rho_sum += p_.mass[b] * kernel_.W(x_ab.norm());
-      else drho -= p_.mass[b] * (b < n || moving_walls ? du : Vec(-ua)).dot(gradW);
+      else drho -= p_.mass[b] * (b < n || moving_walls ? du : V(-ua)).dot(gradW);
     }
     // Free-surface summation density (as SPHinXsys): ρ = ρ_Σ + max(0, ρ_prev − ρ_Σ) ρ₀/ρ_prev
     // takes the summation where the support is full and keeps ρ ≈ ρ₀ where it is cut by the
@@ -243,15 +271,14 @@ void Solver::stress_update(double dt) {
     drho_dt_[a] = drho;
     // Kernel-gradient correction: exact for a linear velocity field, where A is well conditioned.
     if (corrected_gradient_ && A.determinant() > 0.25) grad_u = grad_u * A.inverse();
-    const Tensor3 strain_rate = embed(0.5 * (grad_u + grad_u.transpose()));  // (I&G 4)
-    const Tensor3 spin = embed(0.5 * (grad_u - grad_u.transpose()));         // (I&G 5)
+    const Tensor3 strain_rate = embed<Dim>(0.5 * (grad_u + grad_u.transpose()));  // (I&G 4)
+    const Tensor3 spin = embed<Dim>(0.5 * (grad_u - grad_u.transpose()));         // (I&G 5)
     // Stress diffusion ζ h c_p ∇²σ (Feng et al. 2021, as GeoDualSPHysics and SPHinXsys) joins the
     // elastic trial, before the corrections.
     const StressUpdate s = update_stress(material_, sigma_a, strain_rate, spin, dt, zeta_hc * laplace_sigma);
     // With the stress diffusion the neighbours still read the old σ_a: written back below.
     (stress_diffusion ? sigma_new[a] : p_.sigma[a]) = s.sigma;
     p_.plastic_strain[a] += s.plastic_strain_increment;
-    p_.strain_rate_norm[a] = strain_rate_norm(strain_rate);
     p_.eta[a] = diffusion_coefficient(diffusion_, material_, s.sigma, strain_rate, eta0);
   }
   // Density and stress after every particle has read its neighbours' old values (I&G 1).
@@ -274,13 +301,14 @@ void Solver::stress_update(double dt) {
   }
 }
 
-void Solver::boundary_stress() {
+template <int Dim>
+void Solver<Dim>::boundary_stress() {
   Stopwatch sw{timers_.boundary};
   // Dummy stress: Shepard-weighted material stress plus the gravity correction of Adami et al.
   // (2012), σ_d = (Σ σ_b W_db − I (g·Σ ρ_b x_db W_db)) / Σ W_db; mirrored in the wall for free-slip
   // so the wall carries no shear traction.
   const std::size_t n = p_.n_material, N = p_.size();
-  const Vec g = gravity_;
+  const V g = gravity_;
   // The wall–material contact has no adhesion in tension even for a cohesive material: its
   // normal stresses are cut at I₁ = 0 (the cohesionless apex), its shear at the material's cone.
   DruckerPrager wall_contact = material_;
@@ -291,7 +319,7 @@ void Solver::boundary_stress() {
     double wsum = 0.0, head = 0.0;
     for (auto q = nbr_.begin(d); q < nbr_.end(d); ++q) {
       const auto b = nbr_.j(q);
-      const Vec x_db = p_.x[d] - p_.x[b];
+      const V x_db = p_.x[d] - p_.x[b];
       const double w = nbr_.W(q);
       sum += w * p_.sigma[b];
       head += w * p_.rho[b] * g.dot(x_db);
@@ -302,9 +330,9 @@ void Solver::boundary_stress() {
       continue;
     }
     Tensor3 s = sum / wsum;
-    if (condition_ == BedCondition::free_slip) {
+    if (condition_of(d) == BedCondition::free_slip) {
       Tensor3 Q = Tensor3::Identity();
-      Q.topLeftCorner<dim, dim>() -= 2.0 * p_.normal[d] * p_.normal[d].transpose();
+      Q.template topLeftCorner<Dim, Dim>() -= 2.0 * p_.normal[d] * p_.normal[d].transpose();
       s = Q * s * Q;
     }
     s.diagonal().array() -= head / wsum;
@@ -317,12 +345,12 @@ void Solver::boundary_stress() {
   }
 }
 
-void Solver::accelerations() {
+template <int Dim>
+void Solver<Dim>::accelerations() {
   Stopwatch sw{timers_.forces};
   const std::size_t n = p_.n_material;
   const bool viscous = diffusion_.model != Diffusion::none && diffusion_.model != Diffusion::artificial_viscosity;
   const bool artificial = diffusion_.model == Diffusion::artificial_viscosity;
-  const bool friction = condition_ == BedCondition::friction;
   const double eps = 0.01 * h_ * h_;
   const double av_alpha = case_data_.av_alpha, av_beta = case_data_.av_beta;
   const bool contact = case_data_.contact_threshold > 0.0;
@@ -332,7 +360,7 @@ void Solver::accelerations() {
   auto& s_rho2 = s_rho2_;
 #pragma omp parallel for
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    s_rho2[i] = p_.sigma[i].topLeftCorner<dim, dim>() / (p_.rho[i] * p_.rho[i]);
+    s_rho2[i] = in_space<Dim>(p_.sigma[i]) / (p_.rho[i] * p_.rho[i]);
     // Contact pressure K (ρ/ρ₀ − 1 − threshold)₊: stress-free particles (tension cut) have
     // nothing else that keeps them apart, and would clump at free surfaces and cracks.
     if (i < n && contact) {
@@ -343,18 +371,18 @@ void Solver::accelerations() {
 
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
-    Vec acc = Vec::Zero(), bed = Vec::Zero(), bed_normal = Vec::Zero();
-    const Vec xa = p_.x[a], ua = p_.u[a];
+    V acc = V::Zero(), bed = V::Zero(), bed_normal = V::Zero();
+    const V xa = p_.x[a], ua = p_.u[a];
     const double rho_a = p_.rho[a], eta_a = p_.eta[a];
     for (auto q = nbr_.begin(a); q < nbr_.end(a); ++q) {
       const auto b = nbr_.j(q);
-      const Vec x_ab = xa - p_.x[b];
+      const V x_ab = xa - p_.x[b];
       const double F = nbr_.F(q);
-      const Vec gradW = F * x_ab;
+      const V gradW = F * x_ab;
       const double m_b = p_.mass[b];
       // (1/ρ ∇·σ)_a = Σ_b m_b (σ_a/ρ_a² + σ_b/ρ_b²)·∇_a W_ab
-      Vec f = m_b * ((s_rho2[a] + s_rho2[b]) * gradW);
-      const Vec u_ab = ua - p_.u[b];
+      V f = m_b * ((s_rho2[a] + s_rho2[b]) * gradW);
+      const V u_ab = ua - p_.u[b];
       const double r2 = x_ab.squaredNorm();
       if (viscous) {
         // (1/ρ ∇·(η∇u))_a, Morris et al. (1997): Σ m_b (η_a+η_b)/(ρ_aρ_b) (x_ab·∇W)/(r²+0.01h²) u_ab
@@ -368,10 +396,10 @@ void Solver::accelerations() {
           f -= m_b * Pi * gradW;
         }
       }
-      if (friction && b >= n) {
+      if (b >= n && condition_of(b) == BedCondition::friction) {
         // Coulomb bed: a bed contact can push but not pull (no adhesion); the particle's bed
         // forces are summed, then capped together below.
-        const Vec& nb = p_.normal[b];
+        const V& nb = p_.normal[b];
         const double f_n = f.dot(nb);
         if (f_n < 0.0) f -= f_n * nb;
         bed += f;
@@ -380,13 +408,13 @@ void Solver::accelerations() {
         acc += f;
       }
     }
-    if (friction && bed_normal.squaredNorm() > 0.0) {
+    if (bed_normal.squaredNorm() > 0.0) {
       // The particle's grip on the bed is at most tan δ times its push on it. Capped per particle,
       // not per contact: the contacts' tangential parts from the pressure alone (the bed's lattice)
       // cancel in the sum, and capping them one by one would bias the grip.
-      const Vec nrm = bed_normal.normalized();
+      const V nrm = bed_normal.normalized();
       const double push = std::max(bed.dot(nrm), 0.0);
-      const Vec tangential = bed - bed.dot(nrm) * nrm;
+      const V tangential = bed - bed.dot(nrm) * nrm;
       const double limit = tan_bed_friction_ * push, t = tangential.norm();
       acc += push * nrm + (t > limit ? limit / t : 1.0) * tangential;
     }  // (no push, no grip)
@@ -394,18 +422,20 @@ void Solver::accelerations() {
   }
 }
 
-void Solver::check_domain() const {
+template <int Dim>
+void Solver<Dim>::check_domain() const {
   const std::size_t n = p_.n_material;
   std::size_t bad = n;
   const Domain& d = domain_;
 #pragma omp parallel for reduction(min : bad)
   for (std::size_t a = 0; a < n; ++a) {
-    const Vec& x = p_.x[a];
-    if (!x.allFinite() || !p_.u[a].allFinite() || x.x() < d.xmin || x.x() > d.xmax || x.y() < d.ymin)
+    const V& x = p_.x[a];
+    if (!x.allFinite() || !p_.u[a].allFinite() || x.x() < d.xmin || x.x() > d.xmax || x.y() < d.ymin ||
+        x[Dim - 1] < (Dim == 3 ? d.zmin : -inf) || x[Dim - 1] > (Dim == 3 ? d.zmax : inf))
       bad = std::min(bad, a);
   }
   if (bad == n) return;
-  const Vec& x = p_.x[bad];
+  const V& x = p_.x[bad];
   std::string what, cause;
   if (!x.allFinite() || !p_.u[bad].allFinite()) {
     what = "a non-finite position or velocity";
@@ -413,6 +443,14 @@ void Solver::check_domain() const {
   } else if (x.x() > d.xmax) {
     what = fmt::format("passed the end of the bed (x = {:.4g} m along the bed > {:.4g} m)", x.x(), d.xmax);
     cause = "the bed is too short for this runout: lengthen bed.length";
+  } else if (Dim == 3 && (x[Dim - 1] < d.zmin || x[Dim - 1] > d.zmax)) {
+    what = fmt::format("left the bed across its edge (z = {:.4g} m, outside [{:.4g}, {:.4g}] m)", x[Dim - 1], d.zmin,
+                       d.zmax);
+    cause = case_data_.side_walls ? "a side wall that did not hold it (time step too large)"
+                                  : "the bed is too narrow for this spreading: widen bed.width (or set bed.side_walls)";
+  } else if (x.x() < d.xmin && case_data_.column_shape == ColumnShape::cylinder) {
+    what = fmt::format("passed the upslope end of the bed (x = {:.4g} m < {:.4g} m)", x.x(), d.xmin);
+    cause = "the bed is too short for this spreading (the cylinder stands in its middle): lengthen bed.length";
   } else if (x.x() < d.xmin && x.y() >= 0.0) {
     what = fmt::format("left the domain behind the back wall, over or through it (x = {:.4g} m, y = {:.4g} m in the "
                        "bed frame)", x.x(), x.y());
@@ -424,5 +462,8 @@ void Solver::check_domain() const {
   throw SimulationError(fmt::format("at t = {:.6g} s (step {}): particle {} has {}; likely cause: {}", time_,
                                     steps_ + 1, p_.id[bad], what, cause));
 }
+
+template class Solver<2>;
+template class Solver<3>;
 
 }  // namespace gransph

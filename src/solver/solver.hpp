@@ -1,7 +1,9 @@
 #pragma once
-// The SPH time step (METHOD.md §2–4): neighbours → velocity gradient, density rate → stress
-// rate, plasticity, corrections → η → accelerations → kick-drift-kick leapfrog.
-// Works in the bed-aligned frame: gravity g(sin θ, −cos θ).
+// The SPH time step (METHOD.md §2–4) in 2D (plane strain) or 3D: a short script of phases, each a
+// public member that can be called (and tested) on its own:
+//   kick–drift → neighbours → wall velocity → stress → wall stress → momentum → kick.
+// Prescribed-motion cases (simple shear) have their own driver: drift → neighbours → prescribed
+// velocity → stress. Works in the bed-aligned frame: gravity g(sin θ, −cos θ[, 0]).
 #include <array>
 #include <string>
 
@@ -14,9 +16,6 @@
 #include "sph/neighbours.hpp"
 
 namespace gransph {
-
-enum class BedCondition { no_slip, free_slip, friction };
-enum class Setup { collapse, simple_shear };
 
 // The integrator state besides the particles: with the Particles arrays (in their current order)
 // it is all a Solver needs to continue bit-identically (checkpoint/restart, solver_state.cpp).
@@ -31,17 +30,32 @@ struct PhaseTimes {
   double total() const { return neighbours + boundary + stress + forces + integration; }
 };
 
+template <int Dim>
 class Solver {
  public:
+  using V = Vec<Dim>;
+  using M = Mat<Dim>;
   explicit Solver(const Case& c);
 
-  // Advance by dt (≤ stable_dt()).
-  void step(double dt);
+  // Advance by dt (≤ stable_dt()) with the case's driver.
+  void step(double dt) { (this->*driver_)(dt); }
+  // The drivers: the free dynamics of a collapse; the prescribed homogeneous simple shear.
+  void step_collapse(double dt);
+  void step_prescribed_shear(double dt);
+
+  // The phases, in the order step_collapse calls them.
+  void kick_drift(double dt);        // u += ½Δt a, x += Δt u (material); then the domain check
+  void neighbours();                 // the in-support list (and the periodic reorder)
+  void boundary_velocity();          // dummy velocities from the material (Adami et al. 2012)
+  void stress_update(double dt);     // ∇u, density, Jaumann stress rate, plasticity, η
+  void boundary_stress();            // dummy stresses from the material
+  void accelerations();              // momentum: ∇·σ/ρ, the diffusive term, the bed friction, g
+  void kick(double dt);              // u += ½Δt a
   // Largest stable step for the current state (METHOD.md §4).
   double stable_dt() const;
 
-  const Particles& particles() const { return p_; }
-  Particles& particles() { return p_; }
+  const Particles<Dim>& particles() const { return p_; }
+  Particles<Dim>& particles() { return p_; }
   const Case& case_() const { return case_data_; }
   const DruckerPrager& material() const { return material_; }
   const Kernel& kernel() const { return kernel_; }
@@ -49,7 +63,7 @@ class Solver {
   double time() const { return time_; }
   long steps() const { return steps_; }
   double p_wave_speed() const { return c_p_; }
-  Vec gravity() const { return gravity_; }
+  V gravity() const { return gravity_; }
   const PhaseTimes& timers() const { return timers_; }
   std::size_t neighbour_pairs() const { return nbr_.pairs(); }
   double last_dt() const { return last_dt_; }
@@ -57,7 +71,7 @@ class Solver {
   // Checkpoint/restart (solver_state.cpp): the integrator state, and continuing from a saved
   // state and particles (which must come from a Solver of the same case; checked for shape).
   SolverState state() const;
-  void restore(const SolverState& s, Particles particles);
+  void restore(const SolverState& s, Particles<Dim> particles);
 
  private:
   // Fresh build of the neighbour list (after a reorder or a change of the particle arrays).
@@ -66,33 +80,38 @@ class Solver {
   void update_neighbours();
   static constexpr double neighbour_skin_ratio = 0.1;  // skin / kernel support
   void prescribe_shear_velocity();
-  void boundary_velocity();
-  void stress_update(double dt);
-  void boundary_stress();
-  void accelerations();
   void check_domain() const;
+  // The condition of dummy particle d: the side walls' in 3D (normal along z), else the bed's.
+  BedCondition condition_of(std::size_t d) const {
+    if constexpr (Dim == 3)
+      if (p_.normal[d].z() != 0.0) return side_condition_;
+    return condition_;
+  }
 
   Case case_data_;
   DruckerPrager material_;
   DiffusionParameters diffusion_;
   Kernel kernel_;
   Domain domain_;
-  Particles p_;
-  NeighbourList nbr_;
-  Setup setup_;
-  BedCondition condition_;
-  Vec gravity_;
+  Particles<Dim> p_;
+  NeighbourList<Dim> nbr_;
+  void (Solver::*driver_)(double);
+  BedCondition condition_, side_condition_;
+  V gravity_;
   double c_p_, h_, dx_, rho0_, tan_bed_friction_;
   bool corrected_gradient_, summation_density_;
   double time_ = 0.0, last_dt_ = 0.0;
   long steps_ = 0;
   std::vector<double> drho_dt_;
-  std::vector<Mat> s_rho2_;  // in-plane σ/ρ² per particle, scratch of accelerations()
+  std::vector<M> s_rho2_;  // σ/ρ² in the dimension's space per particle, scratch of accelerations()
   std::vector<double> volume_;           // m/ρ per particle, scratch of stress_update()
   std::vector<Tensor3> sigma_new_;       // updated stress, scratch of stress_update()
   std::vector<std::uint32_t> order_;     // scratch of the periodic reorder
   std::vector<double> reorder_scratch_;  // scratch of Particles::reorder
   PhaseTimes timers_;
 };
+
+extern template class Solver<2>;
+extern template class Solver<3>;
 
 }  // namespace gransph

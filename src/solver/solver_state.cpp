@@ -6,23 +6,27 @@
 
 namespace gransph {
 
-SolverState Solver::state() const { return {time_, last_dt_, steps_}; }
+template <int Dim>
+SolverState Solver<Dim>::state() const {
+  return {time_, last_dt_, steps_};
+}
 
-void Solver::restore(const SolverState& s, Particles particles) {
-  const Particles& q = particles;
-  const std::size_t n = q.size(), nm = q.n_material;
-  const bool shape_ok = n == p_.size() && nm == p_.n_material && q.u.size() == n && q.mass.size() == n &&
-                        q.rho.size() == n && q.sigma.size() == n && q.id.size() == n && q.normal.size() == n &&
-                        q.x0.size() == nm && q.a.size() == nm && q.plastic_strain.size() == nm &&
-                        q.eta.size() == nm && q.strain_rate_norm.size() == nm;
-  if (!shape_ok)
-    throw Error(fmt::format("cannot restore: {} particles ({} material), this case builds {} ({} material)", n, nm,
-                            p_.size(), p_.n_material));
+template <int Dim>
+void Solver<Dim>::restore(const SolverState& s, Particles<Dim> particles) {
+  const Particles<Dim>& q = particles;
+  if (!(q.consistent() && q.size() == p_.size() && q.n_material == p_.n_material))
+    throw Error(fmt::format("cannot restore: {} particles ({} material), this case builds {} ({} material)", q.size(),
+                            q.n_material, p_.size(), p_.n_material));
   p_ = std::move(particles);
   time_ = s.time;
   last_dt_ = s.last_dt;
   steps_ = s.steps;
   build_neighbours();  // step() rebuilds them anyway; this keeps neighbour_pairs() current
 }
+
+template SolverState Solver<2>::state() const;
+template SolverState Solver<3>::state() const;
+template void Solver<2>::restore(const SolverState&, Particles<2>);
+template void Solver<3>::restore(const SolverState&, Particles<3>);
 
 }  // namespace gransph

@@ -4,8 +4,8 @@
 
 namespace gransph {
 
-Kernel::Kernel(KernelType type, double h) : type_(type), h_(h), inv_h_(1.0 / h) {
-  static_assert(dim == 2 || dim == 3, "kernels are normalised for 2D and 3D");
+Kernel::Kernel(KernelType type, double h, int dim) : type_(type), h_(h), inv_h_(1.0 / h) {
+  if (dim != 2 && dim != 3) throw Error("internal: kernels are normalised for 2D and 3D, not " + std::to_string(dim) + "D");
   const double pi = M_PI;
   if (type == KernelType::cubic_spline)
     norm_ = (dim == 2 ? 10.0 / (7.0 * pi * h * h) : 1.0 / (pi * h * h * h));

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <string>
 
-#include "core/types.hpp"
 
 namespace gransph {
 
@@ -12,7 +11,8 @@ enum class KernelType { cubic_spline, wendland_c2 };
 
 class Kernel {
  public:
-  Kernel(KernelType type, double h);
+  // Normalised in `dim` = 2 or 3 dimensions.
+  Kernel(KernelType type, double h, int dim);
 
   double h() const { return h_; }
   double support() const { return 2.0 * h_; }

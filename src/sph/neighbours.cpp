@@ -1,6 +1,7 @@
 #include "sph/neighbours.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -9,40 +10,51 @@
 
 namespace gransph {
 
-void NeighbourList::sort_cells(const std::vector<Vec>& x, double cell) {
-  static_assert(dim == 2, "cell-list build is written for 2D");
+template <int Dim>
+void NeighbourList<Dim>::sort_cells(const std::vector<V>& x, double cell) {
   const std::size_t n = x.size();
   // Bounding box (min/max reductions are exact, so thread-count independent).
-  double xmin = std::numeric_limits<double>::infinity(), ymin = xmin;
-  double xmax = -xmin, ymax = -xmin;
+  V lo = V::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   bool finite = true;
-#pragma omp parallel for reduction(min : xmin, ymin) reduction(max : xmax, ymax) reduction(&& : finite)
-  for (std::size_t i = 0; i < n; ++i) {
-    finite = finite && x[i].allFinite();
-    xmin = std::min(xmin, x[i].x());
-    xmax = std::max(xmax, x[i].x());
-    ymin = std::min(ymin, x[i].y());
-    ymax = std::max(ymax, x[i].y());
+#pragma omp parallel
+  {
+    V lo_t = lo, hi_t = hi;
+    bool finite_t = true;
+#pragma omp for schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      finite_t = finite_t && x[i].allFinite();
+      lo_t = lo_t.cwiseMin(x[i]);
+      hi_t = hi_t.cwiseMax(x[i]);
+    }
+#pragma omp critical
+    {
+      lo = lo.cwiseMin(lo_t), hi = hi.cwiseMax(hi_t);
+      finite = finite && finite_t;
+    }
   }
-  if (!finite || (n > 0 && (!std::isfinite(xmin) || !std::isfinite(xmax) || !std::isfinite(ymin) ||
-                            !std::isfinite(ymax))))
+  if (!finite || (n > 0 && !(lo.allFinite() && hi.allFinite())))
     throw SimulationError("neighbour search: a particle position is not finite");
-  if (n == 0) xmin = xmax = ymin = ymax = 0.0;
-  nx_ = static_cast<std::size_t>((xmax - xmin) / cell) + 1;
-  ny_ = static_cast<std::size_t>((ymax - ymin) / cell) + 1;
-  if (nx_ * ny_ > 64u * 1024u * 1024u)
-    throw SimulationError("neighbour search: the particles span " + std::to_string(nx_) + " x " +
-                          std::to_string(ny_) + " cells; a particle has flown far from the bulk");
+  if (n == 0) lo.setZero(), hi.setZero();
+  std::size_t nc = 1;
+  std::string span;
+  for (int k = 0; k < Dim; ++k) {
+    cells_[k] = static_cast<std::size_t>((hi[k] - lo[k]) / cell) + 1;
+    nc *= cells_[k];
+    span += (k ? " x " : "") + std::to_string(cells_[k]);
+  }
+  if (nc > 64u * 1024u * 1024u)
+    throw SimulationError("neighbour search: the particles span " + span +
+                          " cells; a particle has flown far from the bulk");
 
-  // Counting sort of particles into cells (stable: ascending index within a cell).
-  const std::size_t nc = nx_ * ny_;
+  // Counting sort of particles into cells (stable: ascending index within a cell); the cell
+  // index runs fastest along x.
   cell_of_.resize(n);
   cell_start_.assign(nc + 1, 0);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    const auto cx = static_cast<std::size_t>((x[i].x() - xmin) / cell);
-    const auto cy = static_cast<std::size_t>((x[i].y() - ymin) / cell);
-    cell_of_[i] = static_cast<std::uint32_t>(cy * nx_ + cx);
+    std::size_t c = 0;
+    for (int k = Dim - 1; k >= 0; --k) c = c * cells_[k] + static_cast<std::size_t>((x[i][k] - lo[k]) / cell);
+    cell_of_[i] = static_cast<std::uint32_t>(c);
   }
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < nc; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -51,31 +63,42 @@ void NeighbourList::sort_cells(const std::vector<Vec>& x, double cell) {
   for (std::size_t i = 0; i < n; ++i) sorted_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-void NeighbourList::sort_into_cells(const std::vector<Vec>& x, const Kernel& kernel) {
+template <int Dim>
+void NeighbourList<Dim>::sort_into_cells(const std::vector<V>& x, const Kernel& kernel) {
   sort_cells(x, kernel.support() + skin_);
 }
 
-void NeighbourList::build_candidates(const std::vector<Vec>& x, std::size_t n_material, double radius) {
+template <int Dim>
+void NeighbourList<Dim>::build_candidates(const std::vector<V>& x, std::size_t n_material, double radius) {
   const std::size_t n = x.size();
   sort_cells(x, radius);
   const double r2max = radius * radius;
-  const std::size_t nx = nx_, ny = ny_;
 
-  // Each particle visits its 3×3 cells: count, then fill, then order by index.
+  // Each particle visits its 3^Dim cells: count, then fill, then order by index.
   auto visit = [&](std::size_t i, auto&& on_pair) {
-    const std::size_t c = cell_of_[i];
-    const std::size_t cx = c % nx, cy = c / nx;
+    std::array<std::size_t, Dim> c{}, first{}, last{};
+    for (std::size_t k = 0, rest = cell_of_[i]; k < Dim; ++k) {
+      c[k] = rest % cells_[k], rest /= cells_[k];
+      first[k] = c[k] > 0 ? c[k] - 1 : 0;
+      last[k] = std::min(c[k] + 1, cells_[k] - 1);
+    }
     const bool boundary = i >= n_material;
-    const Vec xi = x[i];
-    for (std::size_t yy = (cy > 0 ? cy - 1 : 0); yy <= std::min(cy + 1, ny - 1); ++yy)
-      for (std::size_t xx = (cx > 0 ? cx - 1 : 0); xx <= std::min(cx + 1, nx - 1); ++xx) {
-        const std::size_t cc = yy * nx + xx;
-        for (std::uint32_t k = cell_start_[cc]; k < cell_start_[cc + 1]; ++k) {
-          const std::uint32_t jj = sorted_[k];
-          if (jj == i || (boundary && jj >= n_material)) continue;
-          if ((xi - x[jj]).squaredNorm() < r2max) on_pair(jj);
-        }
+    const V xi = x[i];
+    auto scan = [&](std::size_t cc) {
+      for (std::uint32_t k = cell_start_[cc]; k < cell_start_[cc + 1]; ++k) {
+        const std::uint32_t jj = sorted_[k];
+        if (jj == i || (boundary && jj >= n_material)) continue;
+        if ((xi - x[jj]).squaredNorm() < r2max) on_pair(jj);
       }
+    };
+    if constexpr (Dim == 2) {
+      for (std::size_t yy = first[1]; yy <= last[1]; ++yy)
+        for (std::size_t xx = first[0]; xx <= last[0]; ++xx) scan(yy * cells_[0] + xx);
+    } else {
+      for (std::size_t zz = first[2]; zz <= last[2]; ++zz)
+        for (std::size_t yy = first[1]; yy <= last[1]; ++yy)
+          for (std::size_t xx = first[0]; xx <= last[0]; ++xx) scan((zz * cells_[1] + yy) * cells_[0] + xx);
+    }
   };
 
   offset_.resize(n + 1);
@@ -110,14 +133,15 @@ void NeighbourList::build_candidates(const std::vector<Vec>& x, std::size_t n_ma
   ++builds_;
 }
 
-void NeighbourList::refresh(const std::vector<Vec>& x, const Kernel& kernel, bool boundary_W) {
+template <int Dim>
+void NeighbourList<Dim>::refresh(const std::vector<V>& x, const Kernel& kernel, bool boundary_W) {
   const std::size_t n = x.size();
   const std::size_t first_W = boundary_W ? n_material_ : n;
   const double r2max = kernel.support() * kernel.support();
   std::size_t pairs = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec xi = x[i];
+    const V xi = x[i];
     const bool want_W = i >= first_W;
     std::uint32_t p = offset_[i];
     for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
@@ -136,12 +160,14 @@ void NeighbourList::refresh(const std::vector<Vec>& x, const Kernel& kernel, boo
   pairs_ = pairs;
 }
 
-void NeighbourList::build(const std::vector<Vec>& x, std::size_t n_material, const Kernel& kernel) {
+template <int Dim>
+void NeighbourList<Dim>::build(const std::vector<V>& x, std::size_t n_material, const Kernel& kernel) {
   build_candidates(x, n_material, kernel.support() + skin_);
   refresh(x, kernel, false);
 }
 
-bool NeighbourList::update(const std::vector<Vec>& x, std::size_t n_material, const Kernel& kernel,
+template <int Dim>
+bool NeighbourList<Dim>::update(const std::vector<V>& x, std::size_t n_material, const Kernel& kernel,
                            bool rebuild) {
   rebuild = rebuild || builds_ == 0 || x.size() != x_build_.size() || n_material != n_material_ || !(skin_ > 0.0);
   if (!rebuild) {
@@ -161,5 +187,8 @@ bool NeighbourList::update(const std::vector<Vec>& x, std::size_t n_material, co
   refresh(x, kernel, true);
   return rebuild;
 }
+
+template class NeighbourList<2>;
+template class NeighbourList<3>;
 
 }  // namespace gransph

@@ -1,5 +1,5 @@
 #pragma once
-// Neighbour search (METHOD.md §2) as a Verlet list over a cell-linked list.
+// Neighbour search (METHOD.md §2) as a Verlet list over a cell-linked list, in 2D or 3D.
 //
 // A build sorts the particles into cells of the search radius 2h + skin and lists, for each
 // particle, every candidate within that radius, in ascending index. Each step `update` then
@@ -13,6 +13,7 @@
 // Particles [0, n_material) are material, the rest boundary. A material particle lists every
 // neighbour; a boundary particle lists only material ones (all its sums need). Every pass is a
 // per-particle gather: the lists are the same for any thread count.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -21,20 +22,24 @@
 
 namespace gransph {
 
+template <int Dim>
 class NeighbourList {
+  using V = Vec<Dim>;
+
+
  public:
   // Skin added to the search radius (m); 0 (default) rebuilds every update.
   void set_skin(double skin) { skin_ = skin; }
   double skin() const { return skin_; }
 
   // Fresh build of the candidates from x, then the in-support list.
-  void build(const std::vector<Vec>& x, std::size_t n_material, const Kernel& kernel);
+  void build(const std::vector<V>& x, std::size_t n_material, const Kernel& kernel);
   // The in-support list for the current x, rebuilding the candidates if needed (see above).
   // Stores F for material particles and W for boundary ones (W(p), not F(p)): each needs only
   // that. `rebuild` forces a fresh build of the candidates. Returns whether it rebuilt.
-  bool update(const std::vector<Vec>& x, std::size_t n_material, const Kernel& kernel, bool rebuild = false);
+  bool update(const std::vector<V>& x, std::size_t n_material, const Kernel& kernel, bool rebuild = false);
   // Sort the particles into cells of the search radius only (no lists): for reordering.
-  void sort_into_cells(const std::vector<Vec>& x, const Kernel& kernel);
+  void sort_into_cells(const std::vector<V>& x, const Kernel& kernel);
 
   std::uint32_t begin(std::size_t i) const { return offset_[i]; }
   std::uint32_t end(std::size_t i) const { return end_[i]; }
@@ -53,12 +58,12 @@ class NeighbourList {
 
   // Memory held per candidate pair and per particle (for the benchmark's accounting).
   static constexpr std::size_t bytes_per_pair = 2 * sizeof(std::uint32_t) + sizeof(double);
-  static constexpr std::size_t bytes_per_particle = 5 * sizeof(std::uint32_t) + sizeof(Vec);
+  static constexpr std::size_t bytes_per_particle = 5 * sizeof(std::uint32_t) + sizeof(V);
 
  private:
-  void sort_cells(const std::vector<Vec>& x, double cell);
-  void build_candidates(const std::vector<Vec>& x, std::size_t n_material, double radius);
-  void refresh(const std::vector<Vec>& x, const Kernel& kernel, bool boundary_W);
+  void sort_cells(const std::vector<V>& x, double cell);
+  void build_candidates(const std::vector<V>& x, std::size_t n_material, double radius);
+  void refresh(const std::vector<V>& x, const Kernel& kernel, bool boundary_W);
 
   double skin_ = 0.0;
   long builds_ = 0;
@@ -66,10 +71,13 @@ class NeighbourList {
   // candidates (CSR) and the in-support list, stored in the candidates' slots
   std::vector<std::uint32_t> offset_, candidate_, end_, j_;
   std::vector<double> value_;  // F, or W for boundary particles after `update`
-  std::vector<Vec> x_build_;  // positions at the last build
+  std::vector<V> x_build_;  // positions at the last build
   // cell list
-  std::size_t nx_ = 0, ny_ = 0;
+  std::array<std::size_t, Dim> cells_{};  // cells along each axis
   std::vector<std::uint32_t> cell_of_, cell_start_, sorted_, fill_;
 };
+
+extern template class NeighbourList<2>;
+extern template class NeighbourList<3>;
 
 }  // namespace gransph

@@ -78,10 +78,10 @@ void require_same_output(const fs::path& a, const fs::path& b) {
 
 TEST_CASE("a checkpoint holds the state exactly and continues bit-identically", "[robustness][checkpoint]") {
   const Case c = small_case();
-  Solver a(c);
+  Solver<2> a(c);
   for (int i = 0; i < 120; ++i) a.step(a.stable_dt());  // past a reorder (every 100 steps)
   TempDir tmp;
-  Checkpoint ck;
+  Checkpoint<2> ck;
   ck.case_hash = case_hash(c);
   const SolverState st = a.state();
   ck.time = st.time, ck.last_dt = st.last_dt, ck.steps = st.steps;
@@ -89,20 +89,20 @@ TEST_CASE("a checkpoint holds the state exactly and continues bit-identically", 
   ck.diagnostics_csv = "time\n0\n0.01\n";
   ck.particles = a.particles();
   write_checkpoint(tmp.path / "ck.bin", ck);
-  const Checkpoint back = read_checkpoint(tmp.path / "ck.bin", case_hash(c));
+  const Checkpoint<2> back = read_checkpoint<2>(tmp.path / "ck.bin", case_hash(c));
   CHECK(back.time == ck.time);
   CHECK(back.steps == 120);
   CHECK(back.pvd_frames == ck.pvd_frames);
   CHECK(back.diagnostics_csv == ck.diagnostics_csv);
 
-  Solver b(c);
+  Solver<2> b(c);
   b.restore({back.time, back.last_dt, back.steps}, back.particles);
   for (int i = 0; i < 150; ++i) {
     const double dt = a.stable_dt();
     REQUIRE(dt == b.stable_dt());
     a.step(dt), b.step(dt);
   }
-  const Particles &p = a.particles(), &q = b.particles();
+  const Particles<2> &p = a.particles(), &q = b.particles();
   CHECK(a.time() == b.time());
   CHECK(p.id == q.id);
   bool same = true;
@@ -110,16 +110,16 @@ TEST_CASE("a checkpoint holds the state exactly and continues bit-identically", 
   CHECK(same);
 
   // A checkpoint of another case does not restore into this one.
-  Solver other(load_case(source_dir + "/cases/simple_shear.toml"));
+  Solver<2> other(load_case(source_dir + "/cases/simple_shear.toml"));
   CHECK_THROWS_WITH(other.restore({}, back.particles), Contains("cannot restore"));
 }
 
 namespace {
 // A checkpoint of the case's initial state, as a fresh Solver has it.
-Checkpoint initial_checkpoint(const Case& c) {
-  Checkpoint ck;
+Checkpoint<2> initial_checkpoint(const Case& c) {
+  Checkpoint<2> ck;
   ck.case_hash = case_hash(c);
-  ck.particles = Solver(c).particles();
+  ck.particles = Solver<2>(c).particles();
   return ck;
 }
 }  // namespace
@@ -127,16 +127,16 @@ Checkpoint initial_checkpoint(const Case& c) {
 TEST_CASE("damaged or foreign checkpoints are refused, naming the file and the fault", "[robustness][checkpoint]") {
   const Case c = small_case();
   TempDir tmp;
-  Checkpoint ck = initial_checkpoint(c);
+  Checkpoint<2> ck = initial_checkpoint(c);
   const fs::path good = tmp.path / "good.bin";
   write_checkpoint(good, ck);
   const std::string bytes = slurp(good);
-  REQUIRE_NOTHROW(read_checkpoint(good, ck.case_hash));
+  REQUIRE_NOTHROW(read_checkpoint<2>(good, ck.case_hash));
   auto refused = [&](const std::string& content, std::uint64_t hash = 0) {
     const fs::path f = tmp.path / "bad.bin";
     spit(f, content);
     try {
-      read_checkpoint(f, hash ? hash : ck.case_hash);
+      read_checkpoint<2>(f, hash ? hash : ck.case_hash);
     } catch (const CheckpointError& e) {
       return std::string(e.what());
     }
@@ -162,7 +162,7 @@ TEST_CASE("a checkpoint whose diagnostics table has other columns is refused for
   // rows of two widths in one table.
   const Case c = small_case();
   TempDir tmp;
-  Checkpoint ck = initial_checkpoint(c);
+  Checkpoint<2> ck = initial_checkpoint(c);
   ck.diagnostics_csv = "time,front_position,runout,max_speed,kinetic_energy,max_height\n0,0.1,0,0,0,0.05\n";
   write_checkpoint(checkpoint_path(tmp.path, 0), ck);
   RunOptions o = options(tmp.path);
@@ -272,7 +272,7 @@ TEST_CASE("a blow-up stops with the quantity, particle, time and cause, keeping 
                         Contains("checkpoint_A.bin"));
     }
     CHECK_THAT(slurp(tmp.path / "u" / "run.json"), Contains("\"status\": \"failed: at t = "));
-    CHECK_NOTHROW(read_checkpoint(tmp.path / "u" / "checkpoint_A.bin", case_hash(c)));
+    CHECK_NOTHROW(read_checkpoint<2>(tmp.path / "u" / "checkpoint_A.bin", case_hash(c)));
     CHECK(fs::file_size(tmp.path / "u" / "frames" / "small_collapse_000000.vtu") > 0);
   }
   SECTION("particles running off a short bed") {

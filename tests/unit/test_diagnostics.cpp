@@ -10,18 +10,18 @@
 using namespace gransph;
 
 namespace {
-Particles block(int nx, int ny, double dx, double x_offset = 0.0) {
-  Particles p;
+Particles<2> block(int nx, int ny, double dx, double x_offset = 0.0) {
+  Particles<2> p;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i)
-      p.add(Vec(x_offset + (i + 0.5) * dx, (j + 0.5) * dx), dx * dx, 1.0, Tensor3::Zero(), Kind::material);
+      p.add(Vec<2>(x_offset + (i + 0.5) * dx, (j + 0.5) * dx), dx * dx, 1.0, Tensor3::Zero(), Kind::material);
   return p;
 }
 }  // namespace
 
 TEST_CASE("front, heights and profile of a block", "[diagnostics]") {
   const double dx = 0.01, gap = 0.024;
-  Particles p = block(20, 10, dx);  // 0.2 × 0.1
+  Particles<2> p = block(20, 10, dx);  // 0.2 × 0.1
   CHECK(front_position(p, dx, gap) == Approx(0.2));
   const FrameDiagnostics d = measure(p, 0.5, dx, gap, 0.2, {});
   CHECK(d.runout == Approx(0.0).margin(1e-15));
@@ -31,21 +31,21 @@ TEST_CASE("front, heights and profile of a block", "[diagnostics]") {
 
 TEST_CASE("particles that left the bulk do not count for the front", "[diagnostics]") {
   const double dx = 0.01, gap = 0.024;
-  Particles p = block(20, 10, dx);
-  p.add(Vec(0.25, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);  // 5 cm ahead: detached
-  p.add(Vec(0.215, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material); // 2 cm ahead: still in
+  Particles<2> p = block(20, 10, dx);
+  p.add(Vec<2>(0.25, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);  // 5 cm ahead: detached
+  p.add(Vec<2>(0.215, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material); // 2 cm ahead: still in
   CHECK(front_position(p, dx, gap) == Approx(0.215 + 0.005));
   // A mass that slid away from the back wall, leaving a few particles there: the bulk is the
   // larger group.
-  Particles q = block(20, 5, dx, 0.5);
-  q.add(Vec(0.005, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);
+  Particles<2> q = block(20, 5, dx, 0.5);
+  q.add(Vec<2>(0.005, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);
   CHECK(front_position(q, dx, gap) == Approx(0.7));
 }
 
 TEST_CASE("kinetic energy and speeds", "[diagnostics]") {
-  Particles p = block(2, 1, 0.01);
+  Particles<2> p = block(2, 1, 0.01);
   p.mass = {2.0, 2.0};
-  p.u[0] = Vec(3.0, 4.0);
+  p.u[0] = Vec<2>(3.0, 4.0);
   const FrameDiagnostics d = measure(p, 0.0, 0.01, 0.024, 0.02, {});
   CHECK(d.kinetic_energy == Approx(0.5 * 2.0 * 25.0));
   CHECK(d.max_speed == Approx(5.0));
@@ -54,17 +54,17 @@ TEST_CASE("kinetic energy and speeds", "[diagnostics]") {
 
 TEST_CASE("the at-rest speed is the largest speed of the bulk", "[diagnostics]") {
   const double dx = 0.01, gap = 0.024;
-  Particles p = block(20, 10, dx, 0.1);
-  for (auto& u : p.u) u = Vec(0.001, 0.0);  // creeping at 1 mm/s
-  p.add(Vec(0.5, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);    // thrown ahead, rolling
-  p.add(Vec(0.005, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);  // left at the back wall
-  p.u[p.n_material - 2] = Vec(0.3, 0.0);
-  p.u[p.n_material - 1] = Vec(0.0, -0.2);
+  Particles<2> p = block(20, 10, dx, 0.1);
+  for (auto& u : p.u) u = Vec<2>(0.001, 0.0);  // creeping at 1 mm/s
+  p.add(Vec<2>(0.5, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);    // thrown ahead, rolling
+  p.add(Vec<2>(0.005, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);  // left at the back wall
+  p.u[p.n_material - 2] = Vec<2>(0.3, 0.0);
+  p.u[p.n_material - 1] = Vec<2>(0.0, -0.2);
   FrameDiagnostics d = measure(p, 0.0, dx, gap, 0.3, {});
   CHECK(d.max_speed == Approx(0.3));
   CHECK(d.bulk_max_speed == Approx(0.001));  // neither outlier counts
   // One particle of the bulk still moving keeps it from rest, wherever it is (here: its front).
-  p.u[19] = Vec(0.02, 0.0);
+  p.u[19] = Vec<2>(0.02, 0.0);
   REQUIRE(p.x[19].x() == Approx(0.295));
   d = measure(p, 0.0, dx, gap, 0.3, {});
   CHECK(d.bulk_max_speed == Approx(0.02));
@@ -91,12 +91,12 @@ TEST_CASE("the stress-free fraction counts flowing particles the tension cut-off
     const Tensor3 apex = (m.kappa / m.alpha_phi / 3.0) * Tensor3::Identity();
     REQUIRE_FALSE(is_stress_free(t, apex - 0.1 / 3.0 * Tensor3::Identity()));
 
-    Particles p = block(10, 1, dx);
+    Particles<2> p = block(10, 1, dx);
     for (std::size_t a = 0; a < 10; ++a) p.sigma[a] = loaded;
-    for (std::size_t a = 0; a < 8; ++a) p.u[a] = Vec(0.1, 0.0);  // 8 flowing
+    for (std::size_t a = 0; a < 8; ++a) p.u[a] = Vec<2>(0.1, 0.0);  // 8 flowing
     p.sigma[0] = p.sigma[1] = p.sigma[2] = cut;                  // 3 of them stress-free
     p.sigma[9] = cut;                                            // stress-free but at rest: not counted
-    p.u[8] = Vec(0.005, 0.0);                                    // below the flowing speed
+    p.u[8] = Vec<2>(0.005, 0.0);                                    // below the flowing speed
     const FrameDiagnostics d = measure(p, 0.0, dx, gap, 0.1, t);
     CHECK(d.stress_free_fraction == Approx(3.0 / 8.0));
   }
@@ -123,8 +123,8 @@ TEST_CASE("the deposit profile of a rectangle is flat at its height", "[diagnost
   const double dx = 0.01, gap = 0.024;
   for (const KernelType type : {KernelType::cubic_spline, KernelType::wendland_c2}) {
     INFO(to_string(type));
-    const Kernel W(type, 1.2 * dx);
-    const Particles p = block(20, 10, dx);  // 0.2 × 0.1 against the back wall
+    const Kernel W(type, 1.2 * dx, 2);
+    const Particles<2> p = block(20, 10, dx);  // 0.2 × 0.1 against the back wall
     const auto prof = deposit_profile(p, W, dx, gap);
     REQUIRE(prof.size() > 40);
     CHECK(prof.front().x == 0.0);
@@ -146,14 +146,14 @@ TEST_CASE("the deposit profile of a rectangle is flat at its height", "[diagnost
 
 TEST_CASE("the deposit profile of a triangle is a straight line", "[diagnostics]") {
   const double dx = 0.01, gap = 0.024;
-  const Kernel W(KernelType::cubic_spline, 1.2 * dx);
+  const Kernel W(KernelType::cubic_spline, 1.2 * dx, 2);
   for (const int run : {1, 2}) {  // a staircase of 20 columns rising one particle per `run` columns
     INFO("slope 1:" << run);
     const double L = 0.2, H = 0.2 / run;
-    Particles p;
+    Particles<2> p;
     for (int i = 0; i < 20; ++i)
       for (int j = 0; j < 20 / run - i / run; ++j)
-        p.add(Vec((i + 0.5) * dx, (j + 0.5) * dx), dx * dx, 1.0, Tensor3::Zero(), Kind::material);
+        p.add(Vec<2>((i + 0.5) * dx, (j + 0.5) * dx), dx * dx, 1.0, Tensor3::Zero(), Kind::material);
     const auto prof = deposit_profile(p, W, dx, gap);
     const auto [slope, icpt, worst] = line_fit(prof, 0.1 * L, 0.8 * L);
     CHECK(slope == Approx(-H / L).epsilon(0.05));

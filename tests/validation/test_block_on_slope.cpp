@@ -20,15 +20,15 @@ Case block(const std::string& which) {
                    {{"case.end_time", "0.2"}});
 }
 
-void run_to(Solver& s, double end) {
+void run_to(Solver<2>& s, double end) {
   while (s.time() < end - 1e-15) s.step(std::min(s.stable_dt(), end - s.time()));
 }
 
 struct Moved {
   double rear_median, mean;
 };
-Moved moved(const Solver& s, double width) {
-  const Particles& p = s.particles();
+Moved moved(const Solver<2>& s, double width) {
+  const Particles<2>& p = s.particles();
   std::vector<double> rear;
   double mean = 0;
   for (std::size_t a = 0; a < p.n_material; ++a) {
@@ -43,7 +43,7 @@ Moved moved(const Solver& s, double width) {
 
 TEST_CASE("a solid block on a Coulomb bed inclined below its friction angle stays at rest", "[verification][block]") {
   const Case c = block("10");
-  Solver s(c);
+  Solver<2> s(c);
   run_to(s, 0.2);
   const Moved m = moved(s, c.width);
   // Elastic settlement of a 2 cm block under its weight is ~ρ g H²/E ≈ 6 µm; sliding or creep would
@@ -56,7 +56,7 @@ TEST_CASE("a solid block on a Coulomb bed inclined below its friction angle stay
 TEST_CASE("a solid block on a Coulomb bed inclined above its friction angle slides at g(sin θ − cos θ tan δ)",
           "[verification][block]") {
   const Case c = block("35");
-  Solver s(c);
+  Solver<2> s(c);
   // Least-squares fit of d = a t²/2 over t = 0.05 … 0.2 s.
   double st4 = 0, sdt2 = 0;
   for (int k = 1; k <= 8; ++k) {
@@ -79,7 +79,7 @@ TEST_CASE("a solid block on a Coulomb bed inclined above its friction angle slid
 TEST_CASE("a cohesionless block on a bed steeper than its friction angle slides on its own base",
           "[verification][block]") {
   const Case c = block("35_granular");
-  Solver s(c);
+  Solver<2> s(c);
   // Least-squares fit of d = a t²/2 over t = 0.05 … 0.4 s.
   double st4 = 0, sdt2 = 0, d_half = 0, d_end = 0;
   for (int k = 1; k <= 8; ++k) {

@@ -2,6 +2,7 @@ add_executable(verification_tests
   test_simple_shear.cpp
   test_column.cpp
   test_bit_identical_2d.cpp
+  test_3d.cpp
 )
 target_link_libraries(verification_tests PRIVATE gransph_solver gransph_catch_main)
 target_compile_definitions(verification_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -32,7 +32,7 @@ struct Fnv {
 };
 
 // Every field the frames, diagnostics and checkpoints are made of, in id order.
-std::uint64_t state_hash(const Solver& s) {
+std::uint64_t state_hash(const Solver<2>& s) {
   const auto& p = s.particles();
   std::vector<std::size_t> by_id(p.size());
   std::iota(by_id.begin(), by_id.end(), std::size_t{0});
@@ -83,7 +83,7 @@ TEST_CASE("2D runs are bit-identical to the solver before the refactor", "[regre
     for (const auto& [k, val] : v.overrides) label += " " + k + "=" + val;
     SECTION(label) {
       const Case c = load_case(std::string(GRANSPH_SOURCE_DIR) + "/cases/" + v.file, v.overrides);
-      Solver s(c);
+      Solver<2> s(c);
       for (int i = 0; i < v.steps; ++i) s.step(s.stable_dt());
       const std::uint64_t h = state_hash(s);
       if (print) std::printf("%s: 0x%016llxull\n", label.c_str(), static_cast<unsigned long long>(h));

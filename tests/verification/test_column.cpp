@@ -57,7 +57,7 @@ length = 0.2
 particle_spacing = 0.002
 )";
 
-void run_to(Solver& s, double end) {
+void run_to(Solver<2>& s, double end) {
   while (s.time() < end - 1e-15) s.step(std::min(s.stable_dt(), end - s.time()));
 }
 
@@ -70,9 +70,9 @@ std::string slurp(const fs::path& p) {
 TEST_CASE("a column at rest in a box keeps the geostatic state and stays above the bed",
           "[verification][geostatic]") {
   const Case c = load_case_from_string(box, "box.toml");
-  Solver s(c);
+  Solver<2> s(c);
   run_to(s, 0.15);  // ≈ 60 P-wave transits of the column
-  const Particles& p = s.particles();
+  const Particles<2>& p = s.particles();
   const double H = c.height, rho_g = c.density * c.gravity;
   int checked = 0;
   double worst = 0.0;
@@ -97,7 +97,7 @@ TEST_CASE("a column at rest in a box keeps the geostatic state and stays above t
 
 TEST_CASE("mass is conserved exactly and no particle is lost", "[verification][conservation]") {
   const Case c = load_case_from_string(collapse, "collapse.toml");
-  Solver s(c);
+  Solver<2> s(c);
   double m0 = 0.0;
   for (std::size_t a = 0; a < s.particles().n_material; ++a) m0 += s.particles().mass[a];
   const std::size_t n0 = s.particles().n_material;

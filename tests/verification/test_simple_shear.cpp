@@ -19,7 +19,7 @@ Case shear_case(double phi, double k0) {
 // Runs to γ = 1 % and calls check(γ, block averages) at 50 strains.
 template <class F>
 void shear(const Case& c, F&& check) {
-  Solver s(c);
+  Solver<2> s(c);
   const double end = c.end_time;
   for (int k = 1; k <= 50; ++k) {
     const double t_out = end * k / 50.0;
