@@ -104,6 +104,7 @@ FrameData read_frame(const fs::path& vtu, const std::vector<std::string>& fields
   FrameData frame;
   frame.time = field_scalar(grid->GetFieldData(), "TimeValue");
   frame.particle_spacing = field_scalar(grid->GetFieldData(), "particle_spacing");
+  frame.dimension = field_scalar(grid->GetFieldData(), "dimension");
   vtkDataArray* kind = n > 0 ? array("kind") : pd->GetArray("kind");
   std::vector<vtkDataArray*> in;
   for (const auto& f : fields) in.push_back(n > 0 ? array(f) : nullptr);
@@ -131,6 +132,7 @@ FrameData read_frame(const fs::path& vtu, const std::vector<std::string>& fields
   vtkPoints* points = grid->GetPoints();
   vtkIdType m = 0, b = 0;
   auto& bb = frame.bounds;
+  auto& bz = frame.z_bounds;
   for (vtkIdType i = 0; i < n; ++i) {
     double x[3];
     points->GetPoint(i, x);
@@ -138,11 +140,14 @@ FrameData read_frame(const fs::path& vtu, const std::vector<std::string>& fields
     bb[1] = i ? std::max(bb[1], x[0]) : x[0];
     bb[2] = i ? std::min(bb[2], x[1]) : x[1];
     bb[3] = i ? std::max(bb[3], x[1]) : x[1];
+    bz[0] = i ? std::min(bz[0], x[2]) : x[2];
+    bz[1] = i ? std::max(bz[1], x[2]) : x[2];
+    // 2D frames have z = 0 throughout, so keeping z leaves their pictures as they were.
     if (kind->GetComponent(i, 0) != 0) {
-      frame.boundary->SetPoint(b++, x[0], x[1], 0.0);
+      frame.boundary->SetPoint(b++, x[0], x[1], x[2]);
       continue;
     }
-    frame.material->SetPoint(m, x[0], x[1], 0.0);
+    frame.material->SetPoint(m, x[0], x[1], x[2]);
     for (size_t k = 0; k < in.size(); ++k) {
       const double v = in[k]->GetComponent(i, 0);
       out[k]->SetValue(m, static_cast<float>(v));
