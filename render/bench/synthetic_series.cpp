@@ -76,6 +76,11 @@ void write_vtu(const fs::path& path, const Particles& p, double time, std::optio
     s->SetValue(0, *spacing);
     grid->GetFieldData()->AddArray(s);
   }
+  if (p.dimension) {
+    auto d = array("dimension", 1, 1);
+    d->SetValue(0, *p.dimension);
+    grid->GetFieldData()->AddArray(d);
+  }
 
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetInputData(grid);

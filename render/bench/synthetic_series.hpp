@@ -15,15 +15,19 @@ struct Particles {
   std::vector<int> kind;  // 0 material, 1 boundary
   std::vector<double> plastic_strain, speed;
 
-  void add(double px, double py, int k, double strain, double v) {
-    x.push_back({px, py, 0.0});
+  std::optional<double> dimension;  // written as field data `dimension` if set (3D frames: 3)
+
+  void add(double px, double py, int k, double strain, double v) { add(px, py, 0.0, k, strain, v); }
+  void add(double px, double py, double pz, int k, double strain, double v) {
+    x.push_back({px, py, pz});
     kind.push_back(k);
     plastic_strain.push_back(strain);
     speed.push_back(v);
   }
 };
 
-// Writes one VTU with every array the solver writes; `spacing` as field data if given.
+// Writes one VTU with every array the solver writes; `spacing` (and p.dimension) as field data
+// if given.
 void write_vtu(const std::filesystem::path& path, const Particles& p, double time,
                std::optional<double> spacing);
 
