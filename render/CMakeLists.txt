@@ -23,6 +23,7 @@ add_library(gransph_render STATIC
   src/pvd.cpp
   src/render.cpp
   src/scene.cpp
+  src/view3d.cpp
   src/vtk_messages.cpp)
 target_include_directories(gransph_render
   PUBLIC include

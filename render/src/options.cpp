@@ -87,6 +87,25 @@ void add_options(CLI::App& cmd, Options& opts) {
       ->check(CLI::PositiveNumber)
       ->type_name("N");
 
+  cmd.add_option_function<std::string>(
+         "--clip",
+         [&opts](const std::string& s) {
+           const auto eq = s.find('=');
+           const std::string axis = eq == std::string::npos ? s : s.substr(0, eq);
+           const auto value = eq == std::string::npos ? std::nullopt : parse_double(s.substr(eq + 1));
+           if (axis != "x" && axis != "y" && axis != "z")
+             throw CLI::ValidationError(
+                 "--clip", "expected AXIS=VALUE with AXIS x, y or z and VALUE a position in metres, "
+                           "e.g. z=0.05; got '" + s + "' (axis '" + axis + "' is not x, y or z)");
+           if (!value)
+             throw CLI::ValidationError(
+                 "--clip", "expected AXIS=VALUE with AXIS x, y or z and VALUE a position in metres, "
+                           "e.g. z=0.05; got '" + s + "' (VALUE is not a number)");
+           opts.clip = Clip{axis[0], *value};
+         },
+         "3D runs: keep the material at AXIS <= VALUE [m] (AXIS x, y or z) and view the cut face square-on")
+      ->type_name("AXIS=VALUE");
+
   cmd.add_flag("--mp4", opts.mp4,
                "Also join each field's PNGs into OUTDIR/png/<case>_<field>.mp4 (needs ffmpeg on PATH)");
 }

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 
 namespace fs = std::filesystem;
@@ -44,7 +45,12 @@ void validate(const Options& o) {
     throw std::runtime_error(fmt::format("--range {}:{}: MIN must be below MAX", o.range->first, o.range->second));
   if (o.log && o.range && o.range->first <= 0)
     throw std::runtime_error(fmt::format("--log with --range {}:{}: a log scale needs MIN > 0", o.range->first, o.range->second));
+  if (o.clip && ((o.clip->axis != 'x' && o.clip->axis != 'y' && o.clip->axis != 'z') || !std::isfinite(o.clip->value)))
+    throw std::runtime_error("--clip: expected AXIS=VALUE with AXIS x, y or z and VALUE a position in metres, e.g. z=0.05");
 }
+
+// "clip_z0.05": names the folder and files of a --clip view.
+std::string clip_tag(const Clip& c) { return fmt::format("clip_{}{:g}", c.axis, c.value); }
 
 // Decimals for "t = ... s" that tell consecutive frames apart.
 int time_decimals(const std::vector<double>& times) {
@@ -72,6 +78,9 @@ int run(const Options& opts) {
   std::vector<FrameData> cache;
   std::vector<double> times;
   std::array<double, 4> bounds{1, -1, 1, -1};
+  std::array<double, 2> z_bounds{1, -1};
+  std::array<double, 2> material_along_clip{INFINITY, -INFINITY};  // --clip: the material's extent
+  bool three_d = false;
   std::vector<double> max(opts.fields.size(), 0.0);
   std::optional<double> spacing;
   double cached = 0;
@@ -85,6 +94,15 @@ int run(const Options& opts) {
         bounds[k] = first ? f.bounds[k] : std::min(bounds[k], f.bounds[k]);
         bounds[k + 1] = first ? f.bounds[k + 1] : std::max(bounds[k + 1], f.bounds[k + 1]);
       }
+      z_bounds[0] = first ? f.z_bounds[0] : std::min(z_bounds[0], f.z_bounds[0]);
+      z_bounds[1] = first ? f.z_bounds[1] : std::max(z_bounds[1], f.z_bounds[1]);
+    }
+    three_d = three_d || f.is_3d();
+    if (opts.clip && f.material->GetNumberOfPoints() > 0) {
+      double b[6];
+      f.material->GetBounds(b);
+      const int a = axis_index(opts.clip->axis);
+      material_along_clip = {std::min(material_along_clip[0], b[2 * a]), std::max(material_along_clip[1], b[2 * a + 1])};
     }
     for (size_t k = 0; k < opts.fields.size(); ++k) max[k] = std::max(max[k], f.field_max[opts.fields[k]]);
     if (!spacing) spacing = infer_spacing(f);
@@ -113,15 +131,46 @@ int run(const Options& opts) {
     styles.push_back(s);
   }
 
-  const View2D view = fit_view(bounds, radius, opts.width, opts.height);
-  Scene scene(view, radius, styles);
-  say(fmt::format("render {}: {} of {} frames, {} particle spacing {:.4g} m, {}x{} ({})", pvd.case_name,
-                  selected.size(), pvd.frames.size(), spacing ? "inferred" : "assumed", dx, opts.width,
-                  opts.height, scene.gl_version()));
+  if (opts.clip) {
+    const Clip& c = *opts.clip;
+    if (!three_d)
+      throw std::runtime_error(fmt::format(
+          "--clip {}={:g}: {} is a 2D run (every particle at z = 0 and no field data dimension = 3); "
+          "--clip cuts 3D runs only", c.axis, c.value, pvd.case_name));
+    if (!(material_along_clip[0] <= c.value && c.value <= material_along_clip[1]))
+      throw std::runtime_error(fmt::format(
+          "--clip {}={:g}: the plane misses the material, which spans {} = {:.4g} .. {:.4g} m in the "
+          "frames rendered", c.axis, c.value, c.axis, material_along_clip[0], material_along_clip[1]));
+  }
+
+  // 2D: the x-y plane. 3D: the oblique view, or the cut's face square-on.
+  std::optional<View2D> view;
+  std::optional<View3D> view3;
+  std::unique_ptr<Scene> scene_ptr;
+  if (!three_d) {
+    view = fit_view(bounds, radius, opts.width, opts.height);
+    scene_ptr = std::make_unique<Scene>(*view, radius, styles);
+  } else {
+    view3 = view_3d({bounds[0], bounds[1], bounds[2], bounds[3], z_bounds[0], z_bounds[1]}, opts.clip, dx,
+                    opts.width, opts.height);
+    scene_ptr = std::make_unique<Scene>(*view3, dx, styles, opts.clip);
+  }
+  Scene& scene = *scene_ptr;
+  const std::array<double, 4> scene_px = view ? view->scene_px : view3->scene_px;
+  const std::string view_name =
+      !three_d ? "2D" : opts.clip ? fmt::format("3D, cut at {} = {:g} m", opts.clip->axis, opts.clip->value)
+                                  : std::string("3D, oblique view");
+  say(fmt::format("render {}: {} of {} frames ({}), {} particle spacing {:.4g} m, {}x{} ({})", pvd.case_name,
+                  selected.size(), pvd.frames.size(), view_name, spacing ? "inferred" : "assumed", dx,
+                  opts.width, opts.height, scene.gl_version()));
+  // A --clip view's pictures go beside the default view's: png/<field>_clip_z0.05/.
+  const std::string suffix = opts.clip ? "_" + clip_tag(*opts.clip) : std::string();
+  const std::string title_cut =
+      opts.clip ? fmt::format("     cut at {} = {:g} m", opts.clip->axis, opts.clip->value) : std::string();
 
   std::vector<fs::path> dirs;
   for (const auto& s : styles) {
-    dirs.push_back(out_dir / "png" / s.array);
+    dirs.push_back(out_dir / "png" / (s.array + suffix));
     std::error_code ec;
     fs::create_directories(dirs.back(), ec);
     if (ec) throw std::runtime_error(fmt::format("{}: cannot make the folder ({})", dirs.back().string(), ec.message()));
@@ -135,16 +184,16 @@ int run(const Options& opts) {
     const FrameData frame = caching ? std::move(cache[n]) : read_frame(pvd.frames[i].file, opts.fields);
     scene.set_frame(frame);
     for (size_t k = 0; k < styles.size(); ++k) {
-      const std::string title = fmt::format("{}     {}     t = {:.{}f} s", pvd.case_name, styles[k].name,
-                                            times[n], decimals);
+      const std::string title = fmt::format("{}     {}{}     t = {:.{}f} s", pvd.case_name, styles[k].name,
+                                            title_cut, times[n], decimals);
       vtkImageData* image = scene.render(k, title);
       if (n == 0) {
-        const std::string problem = blank_frame_problem(image_stats(image, view.scene_px, background_rgb));
+        const std::string problem = blank_frame_problem(image_stats(image, scene_px, background_rgb));
         if (!problem.empty())
           throw std::runtime_error(fmt::format("{}: first frame renders blank ({}): {}",
                                                pvd.frames[i].file.string(), styles[k].array, problem));
       }
-      const fs::path png = dirs[k] / fmt::format("{}_{}_{:06d}.png", pvd.case_name, styles[k].array, i);
+      const fs::path png = dirs[k] / fmt::format("{}_{}{}_{:06d}.png", pvd.case_name, styles[k].array, suffix, i);
       write_png(image, png, png_compression);
       written[k].push_back(png);
     }
@@ -159,7 +208,7 @@ int run(const Options& opts) {
       std::fprintf(stderr, "--mp4: ffmpeg is not on PATH, so no mp4 was made (the PNGs are complete)\n");
     } else {
       for (size_t k = 0; k < styles.size(); ++k) {
-        const fs::path mp4 = out_dir / "png" / fmt::format("{}_{}.mp4", pvd.case_name, styles[k].array);
+        const fs::path mp4 = out_dir / "png" / fmt::format("{}_{}{}.mp4", pvd.case_name, styles[k].array, suffix);
         write_mp4(written[k], mp4, mp4_fps);
         say(fmt::format("wrote {}", mp4.string()));
       }

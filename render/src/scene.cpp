@@ -4,6 +4,7 @@
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
+#include <vtkFloatArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -20,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 
 namespace gransph::render {
 namespace {
@@ -34,6 +36,29 @@ constexpr std::array<double, 3> text_rgb{0.12, 0.12, 0.12};
 constexpr const char* disc_shader =
     "//VTK::Color::Impl\n"
     "if (dot(offsetVCVSOutput.xy, offsetVCVSOutput.xy) > 1.0) { discard; }\n";
+
+// 3D (oblique view): a sphere impostor lit by one light from the upper left, in front. The shade
+// is 1 where the sphere faces the light (there the colour is the colour map's) and falls to 0.3
+// at the rim, which shows each particle's shape and the surface's relief.
+constexpr const char* sphere_shader =
+    "//VTK::Color::Impl\n"
+    "float r2 = dot(offsetVCVSOutput.xy, offsetVCVSOutput.xy);\n"
+    "if (r2 > 1.0) { discard; }\n"
+    "vec3 n = vec3(offsetVCVSOutput.xy, sqrt(1.0 - r2));\n"
+    "float lambert = max(dot(n, normalize(vec3(-0.35, 0.45, 0.82))), 0.0);\n"
+    "float shade = 0.3 + 0.7 * lambert;\n"
+    "ambientColor *= shade;\n"
+    "diffuseColor *= shade;\n";
+
+// 3D (--clip): the material behind the cut layer, faded towards the white background.
+constexpr const char* faded_disc_shader =
+    "//VTK::Color::Impl\n"
+    "if (dot(offsetVCVSOutput.xy, offsetVCVSOutput.xy) > 1.0) { discard; }\n"
+    "ambientColor = mix(ambientColor, vec3(1.0), 0.6);\n"
+    "diffuseColor = mix(diffuseColor, vec3(1.0), 0.6);\n";
+
+constexpr std::array<double, 3> faint_boundary_rgb{0.55, 0.55, 0.55};
+constexpr double faint_boundary_opacity = 0.12;
 
 void flat_colours(vtkActor* actor) {
   vtkProperty* p = actor->GetProperty();
@@ -70,6 +95,15 @@ std::string label_format(const FieldStyle& f) {
   return "%." + std::to_string(decimals) + "f";
 }
 
+// The 3D views' caption (top right): where the camera is and which way the axes run.
+std::string view_caption(const std::optional<Clip>& clip) {
+  if (!clip) return "seen from downslope (+x), the front (+z) and above; x downslope, y up";
+  const std::string kept = std::string("material at ") + clip->axis + " <= cut, ";
+  if (clip->axis == 'x') return kept + "seen from downslope (+x): z to the left, y up";
+  if (clip->axis == 'y') return kept + "seen from above (+y): x to the right, z down";
+  return kept + "seen from the front (+z): x to the right, y up";
+}
+
 vtkSmartPointer<vtkPointGaussianMapper> disc_mapper(vtkPolyData* data, double radius) {
   auto m = vtkSmartPointer<vtkPointGaussianMapper>::New();
   m->SetInputData(data);
@@ -82,6 +116,11 @@ vtkSmartPointer<vtkPointGaussianMapper> disc_mapper(vtkPolyData* data, double ra
 
 }  // namespace
 
+std::array<double, 4> scene_area(int width, int height) {
+  const double h = height;
+  return {side_margin * h, width - side_margin * h, bar_band * h, h - title_band * h};
+}
+
 View2D fit_view(const std::array<double, 4>& bounds, double disc_radius, int width, int height) {
   double x0 = bounds[0], x1 = bounds[1], y0 = bounds[2], y1 = bounds[3];
   if (!(x0 <= x1 && y0 <= y1)) x0 = y0 = 0, x1 = y1 = 1;  // nothing to frame
@@ -90,9 +129,7 @@ View2D fit_view(const std::array<double, 4>& bounds, double disc_radius, int wid
   const double margin = disc_radius + 0.04 * extent;
   x0 -= margin, x1 += margin, y0 -= margin, y1 += margin;
 
-  const double h = height;
-  const std::array<double, 4> area{side_margin * h, width - side_margin * h, bar_band * h,
-                                   h - title_band * h};
+  const std::array<double, 4> area = scene_area(width, height);
   const double s = std::max((x1 - x0) / (area[1] - area[0]), (y1 - y0) / (area[3] - area[2]));
   // The world box centre sits at the scene area's centre.
   const double ax = (area[0] + area[1]) / 2, ay = (area[2] + area[3]) / 2;
@@ -106,6 +143,11 @@ struct Scene::Impl {
   OSMesaContext context;
   vtkNew<vtkGenericOpenGLRenderWindow> window;
   vtkNew<vtkRenderer> renderer;
+  // Where the colour bars and the title go: the scene's renderer (2D), or a layer of their own
+  // above it (3D: VTK's translucent pass, used for the faint boundary, misplaces the bar's
+  // labels onto the bar when they share its renderer).
+  vtkRenderer* annotation = renderer;
+  vtkNew<vtkRenderer> overlay;
   vtkNew<vtkPolyData> material, boundary;
   vtkNew<vtkActor> boundary_actor;
   std::vector<vtkSmartPointer<vtkActor>> field_actors;
@@ -114,7 +156,78 @@ struct Scene::Impl {
   vtkNew<vtkTextActor> title;
   vtkNew<vtkWindowToImageFilter> grab;
 
+  // 3D scenes only.
+  bool three_d = false;
+  std::optional<Clip> clip;
+  double spacing = 0;
+  vtkNew<vtkTextActor> caption;                         // which way the camera looks
+  vtkNew<vtkPolyData> behind;                           // --clip: the material behind the cut layer
+  std::vector<vtkSmartPointer<vtkActor>> behind_actors;  // one per field
+
   Impl(int w, int h) : context(w, h) {}
+
+  // The colour bar of `f` at the bottom centre, hidden until render() shows it.
+  void add_bar(const FieldStyle& f, vtkLookupTable* lut, int w, int h) {
+    // The bar with its labels below it; its title is a text actor above it (the scalar bar's
+    // own title collides with the labels at fixed font sizes).
+    auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
+    bar->SetLookupTable(lut);
+    bar->SetOrientationToHorizontal();
+    bar->SetNumberOfLabels(6);
+    bar->SetMaximumNumberOfColors(256);
+    bar->SetLabelFormat(label_format(f).c_str());
+    bar->SetTextPositionToPrecedeScalarBar();
+    bar->UnconstrainedFontSizeOn();
+    bar->SetBarRatio(0.45);
+    bar->DrawTickLabelsOn();
+    bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    bar->GetPositionCoordinate()->SetValue(0.25, 0.01);
+    bar->SetWidth(0.5);
+    bar->SetHeight(0.10);
+    style_text(bar->GetLabelTextProperty(), 0.024 * h);
+    bar->GetLabelTextProperty()->SetFontFamilyToArial();  // the bar ignores font files; digits only
+    annotation->AddViewProp(bar);
+    auto bar_title = vtkSmartPointer<vtkTextActor>::New();
+    bar_title->SetInput(f.bar_title.c_str());
+    style_text(bar_title->GetTextProperty(), 0.028 * h);
+    bar_title->GetTextProperty()->SetJustificationToCentered();
+    bar_title->GetTextProperty()->SetVerticalJustificationToBottom();
+    bar_title->SetPosition(w / 2.0, 0.115 * h);
+    annotation->AddViewProp(bar_title);
+    bar_titles.push_back(bar_title);
+    bars.push_back(bar);
+  }
+
+  void add_title(int h) {
+    style_text(title->GetTextProperty(), 0.036 * h);
+    title->GetTextProperty()->SetVerticalJustificationToTop();
+    title->SetPosition(side_margin * h, h - 0.025 * h);
+    annotation->AddViewProp(title);
+  }
+
+  void set_up_grab() {
+    grab->SetInput(window);
+    grab->SetInputBufferTypeToRGB();
+    grab->ReadFrontBufferOff();
+    grab->ShouldRerenderOff();  // render() renders once, then reads
+  }
+
+  // An actor drawing `data` coloured by field `f` with splats of `radius` and `shader`.
+  vtkSmartPointer<vtkActor> field_actor(vtkPolyData* data, const FieldStyle& f, vtkLookupTable* lut,
+                                        double radius, const char* shader) {
+    auto mapper = disc_mapper(data, radius);
+    mapper->SetSplatShaderCode(shader);
+    mapper->SetLookupTable(lut);
+    mapper->SetScalarModeToUsePointFieldData();
+    mapper->SelectColorArray(f.array.c_str());
+    mapper->SetScalarRange(f.min, f.max);
+    mapper->UseLookupTableScalarRangeOn();
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    flat_colours(actor);
+    renderer->AddActor(actor);
+    return actor;
+  }
 };
 
 Scene::Scene(const View2D& view, double disc_radius, const std::vector<FieldStyle>& fields)
@@ -151,40 +264,10 @@ Scene::Scene(const View2D& view, double disc_radius, const std::vector<FieldStyl
     s.renderer->AddActor(actor);
     s.field_actors.push_back(actor);
 
-    // The bar with its labels below it; its title is a text actor above it (the scalar bar's
-    // own title collides with the labels at fixed font sizes).
-    auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
-    bar->SetLookupTable(lut);
-    bar->SetOrientationToHorizontal();
-    bar->SetNumberOfLabels(6);
-    bar->SetMaximumNumberOfColors(256);
-    bar->SetLabelFormat(label_format(f).c_str());
-    bar->SetTextPositionToPrecedeScalarBar();
-    bar->UnconstrainedFontSizeOn();
-    bar->SetBarRatio(0.45);
-    bar->DrawTickLabelsOn();
-    bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    bar->GetPositionCoordinate()->SetValue(0.25, 0.01);
-    bar->SetWidth(0.5);
-    bar->SetHeight(0.10);
-    style_text(bar->GetLabelTextProperty(), 0.024 * h);
-    bar->GetLabelTextProperty()->SetFontFamilyToArial();  // the bar ignores font files; digits only
-    s.renderer->AddViewProp(bar);
-    auto bar_title = vtkSmartPointer<vtkTextActor>::New();
-    bar_title->SetInput(f.bar_title.c_str());
-    style_text(bar_title->GetTextProperty(), 0.028 * h);
-    bar_title->GetTextProperty()->SetJustificationToCentered();
-    bar_title->GetTextProperty()->SetVerticalJustificationToBottom();
-    bar_title->SetPosition(w / 2.0, 0.115 * h);
-    s.renderer->AddViewProp(bar_title);
-    s.bar_titles.push_back(bar_title);
-    s.bars.push_back(bar);
+    s.add_bar(f, lut, w, h);
   }
 
-  style_text(s.title->GetTextProperty(), 0.036 * h);
-  s.title->GetTextProperty()->SetVerticalJustificationToTop();
-  s.title->SetPosition(side_margin * h, h - 0.025 * h);
-  s.renderer->AddViewProp(s.title);
+  s.add_title(h);
 
   // The fixed 2D camera (parallel projection, looking down -z).
   vtkCamera* cam = s.renderer->GetActiveCamera();
@@ -196,27 +279,149 @@ Scene::Scene(const View2D& view, double disc_radius, const std::vector<FieldStyl
   cam->SetParallelScale(view.world_per_pixel * h / 2);
   cam->SetClippingRange(dist - 10 * disc_radius, dist + 10 * disc_radius);
 
-  s.grab->SetInput(s.window);
-  s.grab->SetInputBufferTypeToRGB();
-  s.grab->ReadFrontBufferOff();
-  s.grab->ShouldRerenderOff();  // render() renders once, then reads
+  s.set_up_grab();
+}
+
+Scene::Scene(const View3D& view, double spacing, const std::vector<FieldStyle>& fields,
+             std::optional<Clip> clip)
+    : impl_(std::make_unique<Impl>(view.width, view.height)) {
+  Impl& s = *impl_;
+  const int w = view.width, h = view.height;
+  s.three_d = true;
+  s.clip = clip;
+  s.spacing = spacing;
+
+  adopt_current_context(*s.window, w, h);
+  s.window->SetNumberOfLayers(2);
+  s.window->AddRenderer(s.renderer);
+  s.renderer->SetBackground(background_rgb[0], background_rgb[1], background_rgb[2]);
+  s.renderer->SetLayer(0);
+  s.overlay->SetLayer(1);
+  s.overlay->InteractiveOff();
+  s.window->AddRenderer(s.overlay);
+  s.annotation = s.overlay;
+
+  const double min_radius = 0.75 * view.world_per_pixel;  // never sub-pixel
+  const double radius =
+      std::max((clip ? disc_radius_spacings : sphere_radius_spacings) * spacing, min_radius);
+
+  if (clip) {
+    // The boundary of the cut layer in grey, as in 2D.
+    s.boundary_actor->SetMapper(disc_mapper(s.boundary, radius));
+    s.boundary_actor->GetMapper()->ScalarVisibilityOff();
+    s.boundary_actor->GetProperty()->SetColor(boundary_rgb[0], boundary_rgb[1], boundary_rgb[2]);
+    flat_colours(s.boundary_actor);
+  } else {
+    // The boundary faint: translucent light grey, drawn after the material and writing no
+    // depth, so walls in front of the material veil it only lightly.
+    s.boundary_actor->SetMapper(disc_mapper(s.boundary, radius));
+    s.boundary_actor->GetMapper()->ScalarVisibilityOff();
+    s.boundary_actor->GetProperty()->SetColor(faint_boundary_rgb[0], faint_boundary_rgb[1],
+                                              faint_boundary_rgb[2]);
+    s.boundary_actor->GetProperty()->SetOpacity(faint_boundary_opacity);
+    flat_colours(s.boundary_actor);
+  }
+  s.renderer->AddActor(s.boundary_actor);
+
+  for (const FieldStyle& f : fields) {
+    auto lut = make_lookup_table(f.map, f.min, f.max, f.log);
+    s.field_actors.push_back(s.field_actor(s.material, f, lut, radius, clip ? disc_shader : sphere_shader));
+    if (clip) s.behind_actors.push_back(s.field_actor(s.behind, f, lut, radius, faded_disc_shader));
+    s.add_bar(f, lut, w, h);
+  }
+  s.add_title(h);
+  s.caption->SetInput(view_caption(clip).c_str());
+  // A second, smaller line under the title.
+  style_text(s.caption->GetTextProperty(), 0.022 * h);
+  s.caption->GetTextProperty()->SetVerticalJustificationToTop();
+  s.caption->SetPosition(side_margin * h, h - 0.068 * h);
+  s.annotation->AddViewProp(s.caption);
+
+  // The fixed camera: parallel projection along -towards, framing view's box.
+  vtkCamera* cam = s.renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  const double reach = view.depth_half + 10 * radius;
+  const double dist = 2 * reach;
+  const Vec3& c = view.centre;
+  const Vec3& t = view.axes.towards;
+  cam->SetFocalPoint(c[0], c[1], c[2]);
+  cam->SetPosition(c[0] + dist * t[0], c[1] + dist * t[1], c[2] + dist * t[2]);
+  cam->SetViewUp(view.axes.up[0], view.axes.up[1], view.axes.up[2]);
+  cam->SetParallelScale(view.world_per_pixel * h / 2);
+  cam->SetClippingRange(dist - reach, dist + reach);
+
+  s.set_up_grab();
 }
 
 Scene::~Scene() = default;
 
+namespace {
+
+// The points of `points` with pick(i), and the same subset of each of `fields` (may be null).
+void copy_subset(vtkPoints* points, const std::map<std::string, vtkSmartPointer<vtkFloatArray>>* fields,
+                 const std::vector<char>& pick, vtkPolyData* out) {
+  vtkIdType n = 0;
+  for (char p : pick) n += p;
+  auto sub = vtkSmartPointer<vtkPoints>::New();
+  sub->SetDataTypeToFloat();
+  sub->SetNumberOfPoints(n);
+  vtkPointData* pd = out->GetPointData();
+  pd->Initialize();
+  std::vector<std::pair<vtkFloatArray*, vtkFloatArray*>> copies;
+  if (fields)
+    for (const auto& [name, array] : *fields) {
+      auto a = vtkSmartPointer<vtkFloatArray>::New();
+      a->SetName(name.c_str());
+      a->SetNumberOfTuples(n);
+      pd->AddArray(a);
+      copies.emplace_back(array.Get(), a.Get());
+    }
+  vtkIdType k = 0;
+  for (vtkIdType i = 0; i < static_cast<vtkIdType>(pick.size()); ++i) {
+    if (!pick[i]) continue;
+    double x[3];
+    points->GetPoint(i, x);
+    sub->SetPoint(k, x);
+    for (auto& [from, to] : copies) to->SetValue(k, from->GetValue(i));
+    ++k;
+  }
+  out->SetPoints(sub);
+}
+
+}  // namespace
+
 void Scene::set_frame(const FrameData& frame) {
   Impl& s = *impl_;
-  s.material->SetPoints(frame.material);
-  vtkPointData* pd = s.material->GetPointData();
-  pd->Initialize();
-  for (const auto& [name, array] : frame.fields) pd->AddArray(array);
-  s.boundary->SetPoints(frame.boundary);
+  if (!s.clip) {
+    s.material->SetPoints(frame.material);
+    vtkPointData* pd = s.material->GetPointData();
+    pd->Initialize();
+    for (const auto& [name, array] : frame.fields) pd->AddArray(array);
+    s.boundary->SetPoints(frame.boundary);
+    return;
+  }
+  // --clip: the cut layer (AXIS in [VALUE - layer, VALUE]), the material behind it, the
+  // boundary of the layer.
+  const int a = axis_index(s.clip->axis);
+  const double top = s.clip->value, layer_bottom = top - cut_layer_spacings * s.spacing;
+  auto side = [&](vtkPoints* p, bool in_layer) {
+    std::vector<char> pick(static_cast<size_t>(p->GetNumberOfPoints()));
+    for (vtkIdType i = 0; i < p->GetNumberOfPoints(); ++i) {
+      const double c = p->GetPoint(i)[a];
+      pick[i] = c <= top && (in_layer ? c >= layer_bottom : c < layer_bottom);
+    }
+    return pick;
+  };
+  copy_subset(frame.material, &frame.fields, side(frame.material, true), s.material);
+  copy_subset(frame.material, &frame.fields, side(frame.material, false), s.behind);
+  copy_subset(frame.boundary, nullptr, side(frame.boundary, true), s.boundary);
 }
 
 vtkImageData* Scene::render(size_t field, const std::string& title) {
   Impl& s = *impl_;
   for (size_t i = 0; i < s.field_actors.size(); ++i) {
     s.field_actors[i]->SetVisibility(i == field);
+    if (i < s.behind_actors.size()) s.behind_actors[i]->SetVisibility(i == field);
     s.bars[i]->SetVisibility(i == field);
     s.bar_titles[i]->SetVisibility(i == field);
   }

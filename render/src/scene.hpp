@@ -1,12 +1,15 @@
-// The picture of one frame: particles as flat discs on a fixed 2D camera, a colour bar and a
+// The picture of one frame: particles as flat discs on a fixed 2D camera (2D runs) or on a fixed
+// 3D camera (3D runs: lit spheres in an oblique view, or the discs of a cut), a colour bar and a
 // title line, drawn off-screen into an OSMesa context.
 #pragma once
 
 #include "colour_maps.hpp"
 #include "frame_data.hpp"
+#include "view3d.hpp"
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +45,10 @@ struct View2D {
 // beyond it) in a width x height picture.
 View2D fit_view(const std::array<double, 4>& bounds, double disc_radius, int width, int height);
 
+// The scene area of a width x height picture (x0 x1 y0 y1 in pixels): between the title band at
+// the top and the colour-bar band at the bottom, with a side margin.
+std::array<double, 4> scene_area(int width, int height);
+
 inline constexpr std::array<double, 3> background_rgb{1.0, 1.0, 1.0};
 inline constexpr std::array<double, 3> boundary_rgb{0.62, 0.62, 0.62};
 
@@ -50,6 +57,12 @@ class Scene {
   // disc_radius in world units (at least ~1 px is enforced). Throws std::runtime_error if the
   // OpenGL context cannot be made.
   Scene(const View2D& view, double disc_radius, const std::vector<FieldStyle>& fields);
+  // A 3D scene for particles of spacing `spacing`: without `clip`, the material as lit spheres
+  // over a faint, translucent boundary; with `clip`, the material at AXIS <= VALUE as flat discs
+  // (the layer within cut_layer_spacings of the plane in full colour, the rest faded) and the
+  // boundary of that layer in grey.
+  Scene(const View3D& view, double spacing, const std::vector<FieldStyle>& fields,
+        std::optional<Clip> clip);
   ~Scene();
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
@@ -59,13 +72,13 @@ class Scene {
   // returns the RGB picture (owned by the scene, valid until the next call).
   vtkImageData* render(size_t field, const std::string& title);
 
-  const View2D& view() const { return view_; }
+  const View2D& view() const { return view_; }  // 2D scenes
   std::string gl_version() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  View2D view_;
+  View2D view_{};
 };
 
 }  // namespace gransph::render

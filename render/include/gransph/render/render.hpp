@@ -1,9 +1,12 @@
 // gransph::render — PNG sequences (and optionally mp4s) of a run's output, coloured by
 // accumulated plastic strain and by speed. Off-screen (OSMesa), no X server needed.
 //
-// Input : OUTDIR/<case>.pvd listing frames/<case>_*.vtu (as written by the solver).
+// Input : OUTDIR/<case>.pvd listing frames/<case>_*.vtu (as written by the solver), 2D or 3D.
 // Output: OUTDIR/png/<field>/<case>_<field>_NNNNNN.png, NNNNNN = the frame's 0-based position
 //         in the pvd; with --mp4 also OUTDIR/png/<case>_<field>.mp4 (10 frames/s, H.264).
+//         2D runs: the x-y plane, flat discs. 3D runs: an oblique, shaded view of the material
+//         over a faint bed; with --clip the cut face instead, in OUTDIR/png/<field>_<cut>/
+//         (<cut> e.g. clip_z0.05), named <case>_<field>_<cut>_NNNNNN.png.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -15,6 +18,13 @@
 
 namespace gransph::render {
 
+// --clip AXIS=VALUE (3D runs): keep the material at AXIS <= VALUE [m] and look at the cut face
+// square-on from the AXIS > VALUE side.
+struct Clip {
+  char axis = 'z';  // 'x', 'y' or 'z' (world frame: x downslope, y up, z across the channel)
+  double value = 0;
+};
+
 struct Options {
   std::string out_dir;                  // a run's output folder (holds <case>.pvd and frames/)
   std::vector<std::string> fields{"plastic_strain", "speed"};
@@ -23,11 +33,13 @@ struct Options {
   bool log = false;                     // --log (plastic strain log colour scale)
   int every = 1;                        // --every N: every N-th frame
   bool mp4 = false;                     // --mp4
+  std::optional<Clip> clip;             // --clip AXIS=VALUE (3D runs only)
   bool quiet = false;
 };
 
 // Register the render flags on a CLI11 (sub)command: positional OUTDIR,
-// --field plastic_strain|speed|all, --size WxH, --range MIN:MAX, --log, --every N, --mp4.
+// --field plastic_strain|speed|all, --size WxH, --range MIN:MAX, --log, --every N, --mp4,
+// --clip AXIS=VALUE.
 // Values are validated as they are parsed (CLI::ValidationError with a clear message).
 void add_options(CLI::App& cmd, Options& opts);
 
