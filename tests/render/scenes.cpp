@@ -36,6 +36,27 @@ synthetic::Particles two_blocks(double degrees) {
   return p;
 }
 
+double box3d_strain(double x, double y) {
+  // Distance to the plane x/0.3 + y/0.2 = 1; the band is 3 spacings wide on each side.
+  const double d = std::abs(x / 0.3 + y / 0.2 - 1) / std::hypot(1 / 0.3, 1 / 0.2);
+  return 1.5 * std::max(0.0, 1 - d / (3 * dx));
+}
+
+synthetic::Particles box3d() {
+  synthetic::Particles p;
+  p.dimension = 3;
+  for (int layer = 0; layer < 2; ++layer)
+    for (int k = 0; k < box3d_n[2]; ++k)
+      for (int i = -5; i < box3d_n[0] + 5; ++i) p.add((i + 0.5) * dx, -(layer + 0.5) * dx, (k + 0.5) * dx, 1, 0, 0);
+  for (int k = 0; k < box3d_n[2]; ++k)
+    for (int j = 0; j < box3d_n[1]; ++j)
+      for (int i = 0; i < box3d_n[0]; ++i) {
+        const auto x = box3d_at(i, j, k);
+        p.add(x[0], x[1], x[2], 0, box3d_strain(x[0], x[1]), x[2] < 0.05 ? 1.0 : 2.0);
+      }
+  return p;
+}
+
 TempDir::TempDir() {
   std::string tmpl = (fs::temp_directory_path() / "gransph_render_test.XXXXXX").string();
   if (!::mkdtemp(tmpl.data())) throw std::runtime_error("cannot make a temp folder");

@@ -21,6 +21,19 @@ constexpr double dx = 0.01;  // particle spacing of the test scenes [m]
 synthetic::Particles two_blocks(double degrees = 0);
 std::array<double, 2> rotated(double x, double y, double degrees);
 
+// A 3D box of 30 x 20 x 10 material particles (x in [0, 0.3], y in [0, 0.2], z in [0, 0.1]) on a
+// bed (two layers of boundary particles below y = 0, x in [-0.05, 0.35], z as the box), field
+// data dimension = 3. plastic_strain is a band about the diagonal plane x/0.3 + y/0.2 = 1 (a
+// slip surface from the top upslope edge to the bottom downslope edge): box3d_strain. speed
+// tells the two halves across the channel apart: 1.0 at z < 0.05, 2.0 at z > 0.05.
+synthetic::Particles box3d();
+double box3d_strain(double x, double y);
+inline constexpr int box3d_n[3] = {30, 20, 10};
+// The centre of box particle (i, j, k).
+inline std::array<double, 3> box3d_at(int i, int j, int k) {
+  return {(i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx};
+}
+
 // A fresh, empty folder under the system temp folder; removed by the destructor unless
 // GRANSPH_RENDER_TEST_KEEP is set (then its path is printed).
 struct TempDir {
