@@ -1,6 +1,10 @@
 // gransph: run, check and render granular-flow cases.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <unistd.h>
+
+#include <omp.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -22,6 +26,38 @@ gransph::Overrides parse_overrides(const std::vector<std::string>& sets) {
   return out;
 }
 
+// The progress line on stderr: in place on a terminal (twice a second), a line every 10 s otherwise.
+class Progress {
+ public:
+  explicit Progress(bool quiet) : quiet_(quiet), tty_(::isatty(2)) {}
+  void operator()(const gransph::RunProgress& p) {
+    if (quiet_) return;
+    if (!started_) {  // the first call sets the baseline (also after a restart): no rate yet
+      started_ = true;
+      last_ = p.wall_seconds, last_steps_ = p.steps, last_t_ = p.time;
+      return;
+    }
+    const double every = tty_ ? 0.5 : 10.0;
+    if (!p.finished && p.wall_seconds - last_ < every) return;
+    if (p.wall_seconds > last_) {
+      const double dt = std::max(p.wall_seconds - last_, 1e-9);
+      const double rate = (p.steps - last_steps_) / dt, sim_rate = (p.time - last_t_) / dt;
+      last_ = p.wall_seconds, last_steps_ = p.steps, last_t_ = p.time;
+      const double eta = sim_rate > 0 ? (p.end_time - p.time) / sim_rate : 0.0;
+      const std::string line = fmt::format("t = {:.4f} / {:.4f} s | step {} | {:.3g} steps/s | ETA {:.0f} s", p.time,
+                                           p.end_time, p.steps, rate, eta);
+      std::fprintf(stderr, tty_ ? "\r%-78s" : "%s\n", line.c_str());
+    }
+    if (p.finished && tty_) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool quiet_, tty_, started_ = false;
+  double last_ = 0, last_t_ = 0;
+  long last_steps_ = 0;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -33,6 +69,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   gransph::RunOptions run_opts;
   std::string out_dir;
+  int threads = 0;
+  bool quiet = false;
 #ifdef GRANSPH_HAVE_RENDER
   bool render_after = false;
 #endif
@@ -40,9 +78,9 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a case: VTU frames, pvd, diagnostics, deposit profile, run.json");
   run->add_option("CASE", case_file, "case file (TOML)")->required();
   run->add_option("--out", out_dir, "output folder (default: output/<case name>)");
-  run->add_option("--threads", run_opts.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 1024));
   run->add_option("--set", sets, "override a case key: section.key=value (repeatable)");
-  run->add_flag("--quiet", run_opts.quiet, "no progress line");
+  run->add_flag("--quiet", quiet, "no progress line");
   run->add_flag("--overwrite", run_opts.overwrite, "replace the output of an earlier run in the output folder");
   std::string restart_dir;
   run->add_option("--restart", restart_dir,
@@ -70,7 +108,12 @@ int main(int argc, char** argv) {
   gransph::render::add_report_options(*report, report_opts);
 #endif
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version exit 0; any bad command line 2, as for any other bad input.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
 
   try {
     if (*schema && markdown) {
@@ -111,6 +154,9 @@ int main(int argc, char** argv) {
       }
       run_opts.out_dir = out_dir;
       run_opts.handle_signals = true;
+      if (threads > 0) omp_set_num_threads(threads);
+      run_opts.on_progress = Progress(quiet);
+      run_opts.on_warning = [](const std::string& w) { std::cerr << "gransph: warning: " << w << "\n"; };
       for (int i = 0; i < argc; ++i) run_opts.command_line += (i ? " " : "") + std::string(argv[i]);
       const gransph::RunResult r = gransph::run_case(c, run_opts);
       if (r.signal != 0) {
@@ -120,7 +166,7 @@ int main(int argc, char** argv) {
                                  r.out_dir.string());
         return 128 + r.signal;
       }
-      if (!run_opts.quiet)
+      if (!quiet)
         std::cerr << fmt::format("{}: {} ({}), {} frames, {} steps, {:.1f} s wall, {:.3g} particle-steps/s -> {}\n",
                                  c.name, r.status, r.stop_reason, r.frames, r.steps, r.wall_seconds,
                                  r.particle_steps_per_second, r.out_dir.string());
@@ -128,7 +174,7 @@ int main(int argc, char** argv) {
       if (render_after) {
         gransph::render::Options ro;
         ro.out_dir = r.out_dir.string();
-        ro.quiet = run_opts.quiet;
+        ro.quiet = quiet;
         ro.mp4 = true;
         // A log scale shows the slip surfaces (plastic strain ~0.1–1) under the basal shear
         // (~10) that dominates a linear one.

@@ -143,7 +143,8 @@ struct Loaded {
 
 // The newest valid checkpoint in `dir`; a damaged or foreign one is reported and skipped.
 template <int Dim>
-Loaded<Dim> load_newest_checkpoint(const fs::path& dir, const Case& c) {
+Loaded<Dim> load_newest_checkpoint(const fs::path& dir, const Case& c,
+                                   const std::function<void(const std::string&)>& warn) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
     throw Error("cannot restart: " + dir.string() + " is not a folder (the output folder of an earlier run)");
@@ -171,54 +172,24 @@ Loaded<Dim> load_newest_checkpoint(const fs::path& dir, const Case& c) {
   std::size_t best = 0;
   for (std::size_t i = 1; i < valid.size(); ++i)
     if (valid[i].ck.steps > valid[best].ck.steps) best = i;
-  for (const auto& p : problems)
-    std::fprintf(stderr, "gransph: warning: refusing checkpoint %s; using %s (t = %.6g s) instead\n", p.c_str(),
-                 valid[best].file.string().c_str(), valid[best].ck.time);
+  if (warn)
+    for (const auto& p : problems)
+      warn(fmt::format("refusing checkpoint {}; using {} (t = {:.6g} s) instead", p, valid[best].file.string(),
+                       valid[best].ck.time));
   return std::move(valid[best]);
 }
 
 
-class Progress {
- public:
-  Progress(bool quiet, double end_time) : quiet_(quiet), tty_(::isatty(2)), end_(end_time) {}
-  void update(double t, long steps, double wall, bool force = false) {
-    if (quiet_) return;
-    if (!started_) {  // the first call sets the baseline (also after a restart): no rate yet
-      started_ = true;
-      last_ = wall, last_steps_ = steps, last_t_ = t;
-      return;
-    }
-    const double every = tty_ ? 0.5 : 10.0;
-    if (!force && wall - last_ < every) return;
-    const double rate = (steps - last_steps_) / std::max(wall - last_, 1e-9);
-    const double sim_rate = (t - last_t_) / std::max(wall - last_, 1e-9);
-    last_ = wall, last_steps_ = steps, last_t_ = t;
-    const double eta = sim_rate > 0 ? (end_ - t) / sim_rate : 0.0;
-    const std::string line = fmt::format("t = {:.4f} / {:.4f} s | step {} | {:.3g} steps/s | ETA {:.0f} s", t, end_,
-                                         steps, rate, eta);
-    std::fprintf(stderr, tty_ ? "\r%-78s" : "%s\n", line.c_str());
-    std::fflush(stderr);
-  }
-  void finish() {
-    if (!quiet_ && tty_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  bool quiet_, tty_, started_ = false;
-  double end_, last_ = 0, last_t_ = 0;
-  long last_steps_ = 0;
-};
 
 template <int Dim>
 RunResult run(const Case& c, const RunOptions& options) {
-  if (options.threads > 0) omp_set_num_threads(options.threads);
   RunResult result;
   result.out_dir = options.out_dir.empty() ? fs::path("output") / c.name : options.out_dir;
   const fs::path dir = result.out_dir;
 
   std::optional<Loaded<Dim>> restart;
   if (options.restart) {
-    restart = load_newest_checkpoint<Dim>(dir, c);
+    restart = load_newest_checkpoint<Dim>(dir, c, options.on_warning);
     const Checkpoint<Dim>& ck = restart->ck;
     const std::string ck_header = ck.diagnostics_csv.substr(0, ck.diagnostics_csv.find('\n') + 1);
     if (ck_header != diagnostics_header)
@@ -379,7 +350,9 @@ RunResult run(const Case& c, const RunOptions& options) {
   };
 
   const SignalGuard signals(options.handle_signals);
-  Progress progress(options.quiet, c.end_time);
+  auto progress = [&](bool finished) {
+    if (options.on_progress) options.on_progress({solver.time(), c.end_time, wall(), solver.steps(), finished});
+  };
   try {
     write_run_json("running");
     if (restart) {
@@ -416,7 +389,7 @@ RunResult run(const Case& c, const RunOptions& options) {
             solver.time(), solver.steps() + 1, dt, p.n_material ? p.id[worst] : -1, amax, umax));
       }
       solver.step(dt);
-      progress.update(solver.time(), solver.steps(), wall());
+      progress(false);
       bool stop = false;
       if (solver.time() >= t_out - eps) {
         const FrameDiagnostics d = write_frame();
@@ -443,7 +416,7 @@ RunResult run(const Case& c, const RunOptions& options) {
                           : 0;
       if (sig != 0) {
         write_checkpoint_now(false);
-        progress.finish();
+        progress(true);
         result.signal = sig;
         result.stop_reason = sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : fmt::format("signal {}", sig);
         finish("interrupted");
@@ -455,11 +428,10 @@ RunResult run(const Case& c, const RunOptions& options) {
       }
     }
     write_checkpoint_now(true);
-    progress.update(solver.time(), solver.steps(), wall(), true);
-    progress.finish();
+    progress(true);
     finish("completed");
   } catch (const SimulationError& e) {
-    progress.finish();
+    progress(true);
     // The failed state is not checkpointed: the newest checkpoint is the last good state.
     std::string kept = "; kept: ";
     if (result.frames > 0) {
@@ -473,12 +445,12 @@ RunResult run(const Case& c, const RunOptions& options) {
     try {
       finish(std::string("failed: ") + e.what());
     } catch (const Error& e2) {
-      std::fprintf(stderr, "gransph: %s\n", e2.what());
+      if (options.on_warning) options.on_warning(e2.what());
     }
     throw SimulationError(e.what() + kept);
   } catch (const Error& e) {
     // An output failure (disk full, folder gone): say so in run.json if that can still be written.
-    progress.finish();
+    progress(true);
     result.stop_reason = e.what();
     try {
       write_run_json(std::string("failed: ") + e.what());

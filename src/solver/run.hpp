@@ -11,12 +11,22 @@
 
 namespace gransph {
 
+// Where a run stands, for a progress display (the library itself never prints).
+struct RunProgress {
+  double time, end_time, wall_seconds;
+  long steps;
+  bool finished;  // the last call of the run
+};
+
+// The library neither prints nor sets the thread count (the caller does: omp_set_num_threads).
 struct RunOptions {
   std::filesystem::path out_dir;  // empty: output/<case name>
-  bool quiet = false;
   bool overwrite = false;  // replace the output of an earlier run in out_dir
-  int threads = 0;         // 0: OpenMP's default
   std::string command_line;
+  // Called after every step (and once at the end with finished = true); may be empty.
+  std::function<void(const RunProgress&)> on_progress;
+  // Called with a warning the user should see (e.g. a damaged checkpoint skipped); may be empty.
+  std::function<void(const std::string&)> on_warning;
   // Continue the run in out_dir from its newest valid checkpoint (same case; end_time may be later,
   // the cfl factors different).
   bool restart = false;

@@ -33,6 +33,10 @@ expect "bad --set" 2 "--set bed.inclination=steep\): \[bed\] inclination: expect
 expect "malformed --set" 2 "expected section.key=value" -- "$gransph" check "$src/cases/inclined_collapse.toml" --set inclination
 expect "check prints the resolved case" 0 "^eta_max = [0-9.e+-]+$" -- "$gransph" check "$src/cases/inclined_collapse.toml"
 expect "help" 0 "--threads" -- "$gransph" run --help
+expect "bad --threads" 2 "--threads: Value 0 not in range" -- "$gransph" run "$src/cases/simple_shear.toml" --threads 0
+expect "unknown option" 2 "The following argument was not expected|unknown|not expected" -- "$gransph" run "$src/cases/simple_shear.toml" --thread 2
+expect "3D only key in 2D" 2 "\[column\] depth: is for 3D only" -- "$gransph" check "$src/cases/inclined_collapse.toml" --set column.depth=0.05
+expect "3D without depth" 2 "\[column\] depth: missing; required when case.dimension = 3" -- "$gransph" check "$src/cases/inclined_collapse.toml" --set case.dimension=3
 
 # A short run, then a second one into the same folder is refused unless --overwrite.
 expect "short run" 0 "completed" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --set case.end_time=0.0004

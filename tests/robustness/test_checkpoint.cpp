@@ -1,6 +1,8 @@
 // Checkpoint/restart, damaged checkpoints, blow-ups and hostile case files (issue 5).
 #include <catch2/catch.hpp>
 
+#include <omp.h>
+
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -47,8 +49,7 @@ struct TempDir {
 RunOptions options(const fs::path& dir) {
   RunOptions o;
   o.out_dir = dir;
-  o.quiet = true;
-  o.threads = 1;
+  omp_set_num_threads(1);
   return o;
 }
 

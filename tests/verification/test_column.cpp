@@ -2,6 +2,7 @@
 // the bed, mass conserved, results independent of the thread count.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -95,25 +96,45 @@ TEST_CASE("a column at rest in a box keeps the geostatic state and stays above t
   CHECK(vmax < 0.01);
 }
 
-TEST_CASE("mass is conserved exactly and no particle is lost", "[verification][conservation]") {
+TEST_CASE("no particle is lost and the flowing column keeps its volume (ψ = 0)", "[verification][conservation]") {
+  // Particle masses never change, so Σ m is not a test; the volume is: with ψ = 0 plastic flow is
+  // isochoric and the elastic volume change is below ρgH/K = 0.15 %, so Σ m_a/ρ_a of the material
+  // must stay within 1 % of the column's w × H (summation density: 1 % is the density scatter of
+  // a disordered particle arrangement). A density that drifts, clumps or dilates fails it.
   const Case c = load_case_from_string(collapse, "collapse.toml");
   Solver<2> s(c);
-  double m0 = 0.0;
-  for (std::size_t a = 0; a < s.particles().n_material; ++a) m0 += s.particles().mass[a];
   const std::size_t n0 = s.particles().n_material;
-  run_to(s, 0.06);
-  double m1 = 0.0;
-  for (std::size_t a = 0; a < s.particles().n_material; ++a) m1 += s.particles().mass[a];
-  CHECK(s.particles().n_material == n0);
-  CHECK(m1 == m0);  // bit for bit
-  CHECK(m0 == Approx(c.density * c.width * c.height).epsilon(1e-12));
+  const std::vector<std::int64_t> ids0(s.particles().id.begin(), s.particles().id.begin() + static_cast<long>(n0));
+  const double V0 = c.width * c.height;
+  for (double t : {0.02, 0.04, 0.06}) {
+    run_to(s, t);
+    const Particles<2>& p = s.particles();
+    REQUIRE(p.n_material == n0);
+    double V = 0.0, moved = 0.0;
+    for (std::size_t a = 0; a < p.n_material; ++a) {
+      V += p.mass[a] / p.rho[a];
+      moved = std::max(moved, (p.x[a] - p.x0[a]).norm());
+    }
+    INFO("t = " << t << " s: volume " << V << " m² against " << V0 << " m²; largest displacement " << moved << " m");
+    CHECK(V == Approx(V0).epsilon(0.01));
+    if (t > 0.05) CHECK(moved > 2.0 * c.particle_spacing);  // by then it does flow
+  }
+  std::vector<std::int64_t> ids(s.particles().id.begin(), s.particles().id.begin() + static_cast<long>(n0));
+  std::sort(ids.begin(), ids.end());
+  std::vector<std::int64_t> sorted0 = ids0;
+  std::sort(sorted0.begin(), sorted0.end());
+  CHECK(ids == sorted0);  // the same material particles, reordered
 }
 
 TEST_CASE("frames are identical with 1 and 2 threads", "[verification][threads]") {
   const Case c = load_case_from_string(collapse, "collapse.toml");
   const fs::path base = fs::temp_directory_path() / ("gransph_threads_" + std::to_string(::getpid()));
-  RunOptions one{base / "one", true, true, 1, ""}, two{base / "two", true, true, 2, ""};
+  RunOptions one, two;
+  one.out_dir = base / "one", two.out_dir = base / "two";
+  one.overwrite = two.overwrite = true;
+  omp_set_num_threads(1);
   const RunResult r1 = run_case(c, one);
+  omp_set_num_threads(2);
   const RunResult r2 = run_case(c, two);
   REQUIRE(r1.frames == 4);
   REQUIRE(r2.frames == r1.frames);
