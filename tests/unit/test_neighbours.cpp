@@ -47,3 +47,61 @@ TEST_CASE("a non-finite position is reported, not searched", "[neighbours]") {
   NeighbourList<2> list;
   CHECK_THROWS_WITH(list.build(x, 2, kernel), Catch::Contains("not finite"));
 }
+
+// Brute force in 2D or 3D: the sorted in-support neighbours of i.
+template <int Dim>
+std::vector<std::uint32_t> brute(const std::vector<Vec<Dim>>& x, std::size_t n_material, std::size_t i, double r2) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    if (j == i || (i >= n_material && j >= n_material)) continue;
+    if ((x[i] - x[j]).squaredNorm() < r2) out.push_back(static_cast<std::uint32_t>(j));
+  }
+  return out;
+}
+
+template <int Dim>
+void check_verlet_updates(std::uint32_t seed) {
+  // Particles drift a little every step; the list with a skin rebuilds its candidates only now
+  // and then, yet each update must give exactly the in-support list a fresh search gives (same
+  // neighbours, ascending, with F for material and W for boundary particles).
+  std::mt19937 rng(seed);
+  const double dx = 0.01, h = 1.2 * dx;
+  const Kernel kernel(KernelType::cubic_spline, h, Dim);
+  std::uniform_real_distribution<double> u(0.0, 1.0), jitter(-1.0, 1.0);
+  const std::size_t n = Dim == 2 ? 600 : 1500, n_material = n * 3 / 4;
+  std::vector<Vec<Dim>> x(n);
+  for (auto& p : x)
+    for (int k = 0; k < Dim; ++k) p[k] = u(rng) * (Dim == 2 ? 0.25 : 0.1);
+  NeighbourList<Dim> list;
+  list.set_skin(0.1 * kernel.support());
+  list.build(x, n_material, kernel);
+  const double r2 = kernel.support() * kernel.support();
+  long rebuilds = 0;
+  for (int step = 0; step < 60; ++step) {
+    for (std::size_t i = 0; i < n_material; ++i)  // only the material moves, as in a run
+      for (int k = 0; k < Dim; ++k) x[i][k] += 0.004 * kernel.support() * jitter(rng);
+    rebuilds += list.update(x, n_material, kernel) ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto expected = brute<Dim>(x, n_material, i, r2);
+      std::vector<std::uint32_t> found;
+      for (auto q = list.begin(i); q < list.end(i); ++q) {
+        const auto j = list.j(q);
+        found.push_back(j);
+        const double r = (x[i] - x[j]).norm();
+        if (i < n_material) REQUIRE(list.F(q) == kernel.gradient_factor(r));
+        else REQUIRE(list.W(q) == kernel.W(r));
+      }
+      INFO("step " << step << ", particle " << i);
+      REQUIRE(found == expected);
+    }
+  }
+  // 60 steps of up to 0.4 % of the support each: the skin (10 %) is used up after ~12 steps of a
+  // particle moving straight, later for a random walk; so some rebuilds, far fewer than steps.
+  CHECK(rebuilds >= 1);
+  CHECK(rebuilds < 30);
+}
+
+TEST_CASE("Verlet updates with a skin give the fresh in-support list, in 2D and 3D", "[neighbours]") {
+  check_verlet_updates<2>(7);
+  check_verlet_updates<3>(11);
+}

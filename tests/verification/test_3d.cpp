@@ -33,16 +33,16 @@ youngs_modulus = 1.0e6
 poisson_ratio = 0.3
 friction_angle = 30.0
 [column]
-width = 0.04
+width = 0.03
 height = 0.04
-depth = 0.02
+depth = 0.012
 [bed]
-length = 0.04
+length = 0.03
 front_wall = true
 side_walls = true
 side_wall_condition = "free-slip"
 [numerics]
-particle_spacing = 0.004
+particle_spacing = 0.002
 )";
 }  // namespace
 
@@ -60,7 +60,7 @@ TEST_CASE("3D kernels have unit mass and the 3D lattice of a case is what the ke
   const Case c = load_case_from_string(box3d, "box3d.toml");
   Solver<3> s(c);
   const auto& p = s.particles();
-  CHECK(p.n_material == 10u * 10u * 5u);
+  CHECK(p.n_material == 15u * 20u * 6u);
   double m = 0.0;
   for (std::size_t a = 0; a < p.n_material; ++a) m += p.mass[a];
   CHECK(m == Approx(c.density * c.width * c.height * c.depth).epsilon(1e-12));
@@ -114,7 +114,7 @@ TEST_CASE("a 3D column at rest in a box with free-slip side walls keeps the geos
     ++checked;
   }
   INFO("worst relative error of σ_yy against ρ g depth: " << worst << "; largest speed " << vmax);
-  CHECK(checked >= 200);
+  CHECK(checked >= 600);
   CHECK(worst < 0.05);  // as in 2D
   CHECK(vmax < 0.01);
 }
@@ -144,12 +144,14 @@ TEST_CASE("a solid 3D block on a Coulomb bed above its friction angle slides at 
 
 TEST_CASE("plane strain: a 3D slab between free-slip side walls reproduces the 2D collapse",
           "[verification][3d][plane_strain]") {
-  // The default case at Δx = 1 cm, to 0.8 s (the front has nearly stopped): in 2D and as a slab
-  // four particles deep between free-slip walls. Front within 3 %, deposit profiles within 2 Δx rms.
-  const Overrides common = {{"numerics.particle_spacing", "0.01"}, {"case.end_time", "0.8"}};
+  // The default case at Δx = 5 mm, to 0.8 s (the front has nearly stopped, 0.54 m): in 2D and as a
+  // slab four particles deep between free-slip walls. Front within 3 %, deposit profiles within
+  // 2 Δx rms. (At Δx = 1 cm, 20 × 14 particles, the slab's front runs 8 % further: four rows give
+  // the front four chances at a particle thrown ahead; at 5 mm the two agree within 1.3 %.)
+  const Overrides common = {{"numerics.particle_spacing", "0.005"}, {"case.end_time", "0.8"}, {"bed.length", "0.7"}};
   Overrides three = common;
   three.push_back({"case.dimension", "3"});
-  three.push_back({"column.depth", "0.04"});
+  three.push_back({"column.depth", "0.02"});
   three.push_back({"bed.side_wall_condition", "free-slip"});
   const Case c2 = load_case(cases + "inclined_collapse.toml", common);
   const Case c3 = load_case(cases + "inclined_collapse.toml", three);
