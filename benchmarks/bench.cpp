@@ -55,6 +55,8 @@ std::size_t particle_bytes(const Particles<Dim>& p) {
 
 struct ChildArgs {
   std::string case_file;
+  int dimension = 2;
+  double depth = 0.0;  // 3D: the column's depth across the channel
   double spacing = 0.002, warmup_time = 0.0;
   long steps = 100, warmup = 10;
   int threads = 1;
@@ -62,15 +64,19 @@ struct ChildArgs {
 
 // The timed steps, out of line so callgrind can collect only them
 // (valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*timed_steps*').
-__attribute__((noinline)) void timed_steps(Solver<2>& s, long steps) {
+template <int Dim>
+__attribute__((noinline)) void timed_steps(Solver<Dim>& s, long steps) {
   for (long k = 0; k < steps; ++k) s.step(s.stable_dt());
 }
 
+template <int Dim>
 int run_child(const ChildArgs& a) {
   omp_set_num_threads(a.threads);
-  const Case c = load_case(a.case_file, {{"numerics.particle_spacing", fmt::format("{}", a.spacing)}});
+  Overrides o = {{"numerics.particle_spacing", fmt::format("{}", a.spacing)}};
+  if (Dim == 3) o.push_back({"case.dimension", "3"}), o.push_back({"column.depth", fmt::format("{}", a.depth)});
+  const Case c = load_case(a.case_file, o);
   const long rss0 = max_rss_kb();
-  Solver<2> s(c);
+  Solver<Dim> s(c);
   // Untimed: advance to the warm-up time (a flowing state), then a few steps (first touch, caches).
   while (s.time() < a.warmup_time) s.step(s.stable_dt());
   for (long k = 0; k < a.warmup; ++k) s.step(s.stable_dt());
@@ -84,7 +90,7 @@ int run_child(const ChildArgs& a) {
   const long rss1 = max_rss_kb();
 
   // One output frame of the state, timed.
-  const Particles<2>& p = s.particles();
+  const Particles<Dim>& p = s.particles();
   const fs::path vtu = fs::temp_directory_path() / fmt::format("gransph_bench_{}.vtu", ::getpid());
   const double v0 = omp_get_wtime();
   write_vtu(vtu, p, {s.time(), c.particle_spacing, c.inclination});
@@ -97,6 +103,8 @@ int run_child(const ChildArgs& a) {
   const double wall_per_interval = c.output_interval * steps_per_sim_second * (wall / a.steps);
   const double ns = 1e9 / ps;
   json j;
+  j["dimension"] = Dim;
+  if (Dim == 3) j["depth"] = a.depth;
   j["spacing"] = a.spacing;
   j["threads"] = a.threads;
   j["material_particles"] = p.n_material;
@@ -126,8 +134,8 @@ int run_child(const ChildArgs& a) {
       {"peak_rss_growth_bytes_per_particle", (rss1 - rss0) * 1024.0 / N},
       {"peak_rss_growth_bytes_per_material_particle", (rss1 - rss0) * 1024.0 / n},
       {"arrays_bytes_per_particle",
-       (particle_bytes(p) + s.neighbour_pairs() * NeighbourList<2>::bytes_per_pair +
-        p.size() * NeighbourList<2>::bytes_per_particle) / N},
+       (particle_bytes(p) + s.neighbour_pairs() * NeighbourList<Dim>::bytes_per_pair +
+        p.size() * NeighbourList<Dim>::bytes_per_particle) / N},
   };
   std::cout << j.dump() << std::endl;
   return 0;
@@ -138,6 +146,8 @@ struct Size {
   long steps;
   double warmup_time;
   std::string label;
+  int dimension = 2;
+  double depth = 0.0;
 };
 
 bool finite_tree(const json& j) {
@@ -155,8 +165,9 @@ std::string self_exe() {
 }
 
 json run_one(const std::string& exe, const std::string& case_file, const Size& s, long warmup, int threads) {
-  const std::string cmd = fmt::format("'{}' --child --case '{}' --spacing {} --steps {} --warmup {} --warmup-time {} --threads {}",
-                                      exe, case_file, s.spacing, s.steps, warmup, s.warmup_time, threads);
+  const std::string cmd = fmt::format(
+      "'{}' --child --case '{}' --dimension {} --depth {} --spacing {} --steps {} --warmup {} --warmup-time {} --threads {}",
+      exe, case_file, s.dimension, s.depth, s.spacing, s.steps, warmup, s.warmup_time, threads);
   FILE* f = ::popen(cmd.c_str(), "r");
   if (!f) throw std::runtime_error("cannot start " + cmd);
   std::string out;
@@ -172,11 +183,13 @@ json run_one(const std::string& exe, const std::string& case_file, const Size& s
 void usage() {
   std::puts(
       "gransph_bench [--quick] [--case FILE] [--out FILE] [--sizes S1,S2,...] [--steps N1,N2,...]\n"
-      "              [--threads T1,T2,...] [--no-flowing]\n"
+      "              [--threads T1,T2,...] [--no-flowing] [--3d]\n"
       "  Column collapse (Bui et al. 2008) at particle spacings 0.002, 0.001, 0.0005, 0.00025 m\n"
       "  (about 5k, 20k, 80k, 320k material particles) with 1 and 2 threads, plus the 5k case timed\n"
       "  from a flowing state (t = 0.1 s). Writes a table to stdout and JSON to --out\n"
-      "  (default benchmarks/results.json in the source tree). --quick: a smoke run, seconds.");
+      "  (default benchmarks/results.json in the source tree). --quick: a smoke run, seconds.\n"
+      "  --3d: instead, the column in 3D between free-slip side walls: 50k, 200k and 1M material\n"
+      "  particles (depth 0.02 m and 0.08 m at 2 mm, 0.05 m at 1 mm).");
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -194,7 +207,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> args(argv + 1, argv + argc);
     ChildArgs child;
     child.case_file = std::string(GRANSPH_SOURCE_DIR) + "/cases/column_collapse_bui2008.toml";
-    bool is_child = false, quick = false, flowing = true;
+    bool is_child = false, quick = false, flowing = true, three_d = false;
     std::string out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json";
     std::vector<std::string> sizes_arg, steps_arg, threads_arg;
     for (std::size_t k = 0; k < args.size(); ++k) {
@@ -206,6 +219,9 @@ int main(int argc, char** argv) {
       if (a == "--child") is_child = true;
       else if (a == "--quick") quick = true;
       else if (a == "--no-flowing") flowing = false;
+      else if (a == "--3d") three_d = true;
+      else if (a == "--dimension") child.dimension = std::stoi(next());
+      else if (a == "--depth") child.depth = std::stod(next());
       else if (a == "--case") child.case_file = next();
       else if (a == "--out") out = next();
       else if (a == "--spacing") child.spacing = std::stod(next());
@@ -223,7 +239,7 @@ int main(int argc, char** argv) {
         throw std::runtime_error("unknown argument " + a + " (see --help)");
       }
     }
-    if (is_child) return run_child(child);
+    if (is_child) return child.dimension == 3 ? run_child<3>(child) : run_child<2>(child);
 
     std::vector<Size> sizes;
     long warmup = 20;
@@ -235,9 +251,17 @@ int main(int argc, char** argv) {
       sizes = {{0.002, 1000, 0.0, "5k"}, {0.001, 400, 0.0, "20k"}, {0.0005, 160, 0.0, "80k"},
                {0.00025, 60, 0.0, "320k"}};
     }
+    if (three_d) {
+      if (out == std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json")
+        out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results_3d.json";
+      sizes = {{0.002, 40, 0.0, "3D 50k", 3, 0.02}, {0.002, 20, 0.0, "3D 200k", 3, 0.08},
+               {0.001, 5, 0.0, "3D 1M", 3, 0.05}};
+      flowing = false;
+    }
     if (!sizes_arg.empty()) {
       sizes.clear();
-      for (const auto& s : sizes_arg) sizes.push_back({std::stod(s), 100, 0.0, s});
+      for (const auto& s : sizes_arg)
+        sizes.push_back({std::stod(s), 100, 0.0, three_d ? "3D " + s : s, three_d ? 3 : 2, three_d ? 0.02 : 0.0});
     }
     if (!steps_arg.empty()) {
       if (steps_arg.size() != sizes.size()) throw std::runtime_error("--steps needs one count per size");

@@ -69,7 +69,7 @@ Particles<Dim> build_particles(const Case& c, Domain& domain) {
   const int nbed = static_cast<int>(std::lround(c.length / dx));
   const bool cylinder = c.column_shape == ColumnShape::cylinder;
   // The cylinder's axis: the middle of the bed; the box starts at the back wall.
-  const double x_axis = 0.5 * nbed * dx, z_axis = 0.5 * nb * dx;
+  const auto [x_axis, z_axis] = cylinder_axis(c);
   const int i_first = cylinder ? static_cast<int>(std::floor((x_axis - c.radius) / dx)) : 0;
   const int i_last = cylinder ? static_cast<int>(std::ceil((x_axis + c.radius) / dx)) : nw;
   const int k_first = cylinder ? 0 : k0, k_last = cylinder ? nb : k0 + nd;

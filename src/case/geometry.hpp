@@ -1,6 +1,9 @@
 #pragma once
 // Geometry builders: particles of a case on a square (cubic) lattice in the bed-aligned frame
 // (x along the bed from the back wall, y normal to it, z across it in 3D), with the initial stress.
+#include <cmath>
+#include <utility>
+
 #include "case/case.hpp"
 #include "particles/particles.hpp"
 
@@ -20,5 +23,11 @@ struct Domain {
 // dummy layers.
 template <int Dim>
 Particles<Dim> build_particles(const Case& c, Domain& domain);
+
+// A cylinder's axis (x, z) in the bed frame: the middle of the bed.
+inline std::pair<double, double> cylinder_axis(const Case& c) {
+  const double dx = c.particle_spacing;
+  return {0.5 * std::lround(c.length / dx) * dx, 0.5 * std::lround(c.bed_width / dx) * dx};
+}
 
 }  // namespace gransph

@@ -16,10 +16,18 @@ namespace {
 struct BulkExtent {
   double begin, end;
 };
+// The coordinate the front is measured in: x along the bed, or the distance from the axis.
 template <int Dim>
-BulkExtent bulk_extent(const Particles<Dim>& p, double gap) {
+double front_coordinate(const Vec<Dim>& x, const FrontGeometry& g) {
+  if constexpr (Dim == 3)
+    if (g.radial) return std::hypot(x.x() - g.x_axis, x.z() - g.z_axis);
+  return x.x();
+}
+
+template <int Dim>
+BulkExtent bulk_extent(const Particles<Dim>& p, double gap, const FrontGeometry& g = {}) {
   std::vector<double> xs(p.n_material);
-  for (std::size_t a = 0; a < p.n_material; ++a) xs[a] = p.x[a].x();
+  for (std::size_t a = 0; a < p.n_material; ++a) xs[a] = front_coordinate<Dim>(p.x[a], g);
   std::sort(xs.begin(), xs.end());
   if (xs.empty()) return {0.0, 0.0};
   std::size_t best_count = 0, run_start = 0;
@@ -43,14 +51,16 @@ bool is_stress_free(const StressFreeTest& t, const Tensor3& sigma) {
 }
 
 template <int Dim>
-double front_position(const Particles<Dim>& p, double dx, double gap) { return bulk_extent(p, gap).end + 0.5 * dx; }
+double front_position(const Particles<Dim>& p, double dx, double gap, const FrontGeometry& g) {
+  return bulk_extent(p, gap, g).end + 0.5 * dx;
+}
 
 template <int Dim>
 FrameDiagnostics measure(const Particles<Dim>& p, double time, double dx, double gap, double initial_front,
-                         const StressFreeTest& stress_free) {
+                         const StressFreeTest& stress_free, const FrontGeometry& g) {
   FrameDiagnostics d;
   d.time = time;
-  const BulkExtent bulk = bulk_extent(p, gap);
+  const BulkExtent bulk = bulk_extent(p, gap, g);
   const double end = bulk.end;
   d.front_position = end + 0.5 * dx;
   d.runout = d.front_position - initial_front;
@@ -63,8 +73,9 @@ FrameDiagnostics measure(const Particles<Dim>& p, double time, double dx, double
     if (v2 > flowing2) ++flowing, flowing_stress_free += is_stress_free(stress_free, p.sigma[a]) ? 1 : 0;
     ke += 0.5 * p.mass[a] * v2;
     vmax2 = std::max(vmax2, v2);
-    if (p.x[a].x() >= bulk.begin && p.x[a].x() <= end) bulk_vmax2 = std::max(bulk_vmax2, v2);
-    if (p.x[a].x() <= end) hmax = std::max(hmax, p.x[a].y() + 0.5 * dx);
+    const double xf = front_coordinate<Dim>(p.x[a], g);
+    if (xf >= bulk.begin && xf <= end) bulk_vmax2 = std::max(bulk_vmax2, v2);
+    if (xf <= end) hmax = std::max(hmax, p.x[a].y() + 0.5 * dx);
   }
   d.kinetic_energy = ke;
   d.max_speed = std::sqrt(vmax2);
@@ -151,8 +162,9 @@ ShearDiagnostics measure_shear(const Particles<Dim>& p, double shear_strain) {
 }
 
 #define GRANSPH_DIAGNOSTICS(D)                                                                              \
-  template double front_position(const Particles<D>&, double, double);                                     \
-  template FrameDiagnostics measure(const Particles<D>&, double, double, double, double, const StressFreeTest&); \
+  template double front_position(const Particles<D>&, double, double, const FrontGeometry&);               \
+  template FrameDiagnostics measure(const Particles<D>&, double, double, double, double, const StressFreeTest&,  \
+                                    const FrontGeometry&);                                                    \
   template std::vector<ProfilePoint> deposit_profile(const Particles<D>&, const Kernel&, double, double);   \
   template ShearDiagnostics measure_shear(const Particles<D>&, double);
 GRANSPH_DIAGNOSTICS(2)

@@ -37,16 +37,24 @@ struct StressFreeTest {
 StressFreeTest stress_free_test(const DruckerPrager& m, double flowing_speed);
 bool is_stress_free(const StressFreeTest& t, const Tensor3& sigma);
 
+// Where the front is measured from: along the bed from the back wall (x), or, for a cylindrical
+// column in 3D, radially from its axis (x_axis, z_axis), over the whole bed.
+struct FrontGeometry {
+  bool radial = false;
+  double x_axis = 0, z_axis = 0;
+};
+
 // The front: the farthest material particle of the bulk — the largest group of particles along
 // the bed with no gap wider than `gap` between neighbours (particles beyond such a gap have left
-// the bulk). Returned as the particle's outer edge, x + Δx/2.
+// the bulk). Returned as the particle's outer edge, x + Δx/2. In 3D the farthest over the width;
+// radial (a cylinder): the bulk's largest distance from the axis, + Δx/2 (runout = R∞ − R₀).
 template <int Dim>
-double front_position(const Particles<Dim>& p, double dx, double gap);
+double front_position(const Particles<Dim>& p, double dx, double gap, const FrontGeometry& g = {});
 
 // `initial_front` is the front at t = 0; kinetic energy per unit thickness in 2D (J/m), in J in 3D.
 template <int Dim>
 FrameDiagnostics measure(const Particles<Dim>& p, double time, double dx, double gap, double initial_front,
-                         const StressFreeTest& stress_free);
+                         const StressFreeTest& stress_free, const FrontGeometry& g = {});
 
 struct ProfilePoint {
   double x, height;

@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <tuple>
 #include <unistd.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include "case/geometry.hpp"
 #include "core/error.hpp"
 #include "diagnostics/diagnostics.hpp"
 #include "io/atomic_file.hpp"
@@ -224,7 +226,12 @@ RunResult run(const Case& c, const RunOptions& options) {
   const double dx = c.particle_spacing;
   const double gap = solver.kernel().support();
   // Measured on the initial particles: the restored ones have moved.
-  const double initial_front = front_position(p, dx, gap);
+  FrontGeometry front_geometry;
+  if (Dim == 3 && c.column_shape == ColumnShape::cylinder) {
+    front_geometry.radial = true;
+    std::tie(front_geometry.x_axis, front_geometry.z_axis) = cylinder_axis(c);
+  }
+  const double initial_front = front_position(p, dx, gap, front_geometry);
 
   // Flowing: faster than twice the speed the case calls rest, so that particles jittering about
   // rest do not count and the flowing set empties as the run comes to rest.
@@ -316,7 +323,7 @@ RunResult run(const Case& c, const RunOptions& options) {
     const std::string file = fmt::format("frames/{}_{:06d}.vtu", c.name, result.frames);
     write_vtu(dir / file, p, {solver.time(), dx, c.inclination});
     pvd.add(solver.time(), file);
-    const FrameDiagnostics d = measure(p, solver.time(), dx, gap, initial_front, stress_free);
+    const FrameDiagnostics d = measure(p, solver.time(), dx, gap, initial_front, stress_free, front_geometry);
     // stress_free_fraction: an empty cell when nothing flows (undefined, not 0)
     const std::string sf = std::isnan(d.stress_free_fraction) ? "" : fmt::format("{:.6g}", d.stress_free_fraction);
     diagnostics += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", d.time, d.front_position, d.runout,

@@ -161,3 +161,20 @@ TEST_CASE("the deposit profile of a triangle is a straight line", "[diagnostics]
     CHECK(std::abs(icpt - H) <= dx);
   }
 }
+
+TEST_CASE("a cylinder's front is the bulk's largest distance from its axis", "[diagnostics]") {
+  // A disc of particles of radius R about (x_a, z_a) and one particle thrown far ahead: the front
+  // is R + Δx/2 measured radially, and the thrown one (beyond a gap of the support) does not count.
+  Particles<3> p;
+  const double dx = 0.01, R = 0.1, xa = 0.3, za = 0.2;
+  for (int i = -12; i <= 12; ++i)
+    for (int k = -12; k <= 12; ++k)
+      if (std::hypot(i * dx, k * dx) <= R + 1e-12)
+        p.add(Vec<3>(xa + i * dx, 0.5 * dx, za + k * dx), 1.0, 1.0, Tensor3::Zero(), Kind::material);
+  p.add(Vec<3>(xa, 0.5 * dx, za + 3 * R), 1.0, 1.0, Tensor3::Zero(), Kind::material);
+  FrontGeometry g;
+  g.radial = true, g.x_axis = xa, g.z_axis = za;
+  CHECK(front_position(p, dx, 2.4 * dx, g) == Approx(R + 0.5 * dx));
+  // Along x (no axis) the same particles reach x_a + R.
+  CHECK(front_position(p, dx, 2.4 * dx) == Approx(xa + R + 0.5 * dx));
+}
