@@ -6,13 +6,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <string>
+#include <unistd.h>
+
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
 
 #include "case/case.hpp"
 #include "diagnostics/diagnostics.hpp"
+#include "solver/run.hpp"
 #include "solver/solver.hpp"
 
 using namespace gransph;
+namespace fs = std::filesystem;
 
 namespace {
 const std::string cases = std::string(GRANSPH_SOURCE_DIR) + "/cases/";
@@ -170,4 +181,33 @@ TEST_CASE("plane strain: a 3D slab between free-slip side walls reproduces the 2
   INFO("front 2D " << f2 << " m, 3D " << f3 << " m; deposit rms difference " << rms << " m");
   CHECK(f3 == Approx(f2).epsilon(0.03));
   CHECK(rms < 2.0 * dx);
+}
+
+TEST_CASE("a 3D run writes frames VTK's reader opens with the 3D arrays", "[verification][3d][vtu]") {
+  const fs::path dir = fs::temp_directory_path() / ("gransph_vtu3d_" + std::to_string(::getpid()));
+  Case c = load_case_from_string(box3d, "box3d.toml", {{"case.end_time", "0.004"}, {"case.output_interval", "0.002"}});
+  RunOptions o;
+  o.out_dir = dir, o.overwrite = true;
+  const RunResult r = run_case(c, o);
+  REQUIRE(r.frames == 3);
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName((dir / "frames" / "box3d_000002.vtu").c_str());
+  reader->Update();
+  vtkUnstructuredGrid* g = reader->GetOutput();
+  REQUIRE(g->GetNumberOfPoints() == static_cast<vtkIdType>(r.material_particles + r.boundary_particles));
+  double b[6];
+  g->GetBounds(b);
+  CHECK(b[4] < 0.0);  // the side walls' dummy layers
+  CHECK(b[5] > c.depth);
+  auto* pd = g->GetPointData();
+  for (auto [name, comps] : {std::pair<const char*, int>{"velocity", 3}, {"stress", 6}, {"displacement", 3},
+                             {"plastic_strain", 1}, {"pressure", 1}, {"kind", 1}}) {
+    INFO(name);
+    REQUIRE(pd->GetArray(name) != nullptr);
+    CHECK(pd->GetArray(name)->GetNumberOfComponents() == comps);
+  }
+  auto* dim = g->GetFieldData()->GetArray("dimension");
+  REQUIRE(dim != nullptr);
+  CHECK(dim->GetTuple1(0) == 3.0);
+  fs::remove_all(dir);
 }
