@@ -39,8 +39,7 @@ double diffusion_coefficient(const DiffusionParameters& p, const DruckerPrager& 
   const double rate = strain_rate_norm(strain_rate);  // |ε̇| = √(½ ε̇:ε̇)
   double yield_stress;
   if (p.model == Diffusion::dp) {
-    const double p_I = std::max(-sigma.trace(), 0.0);  // p_I = −I₁ (compression)
-    yield_stress = m.kappa + m.alpha_phi * p_I;           // (I&G 15), with cohesion
+    yield_stress = m.yield_stress(sigma);  // (I&G 15), with cohesion
   } else {
     // Savage's Mohr–Coulomb form (I&G 16) with the in-plane mean stress
     const double p_2d = std::max(-0.5 * (sigma(0, 0) + sigma(1, 1)), 0.0);

@@ -1,5 +1,6 @@
 #include "material/drucker_prager.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gransph {
@@ -97,6 +98,25 @@ StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const T
   out.plastic_strain_increment += tension_crack(m, out.sigma);
   out.plastic_strain_increment += return_to_yield(m, out.sigma);
   return out;
+}
+
+StressUpdate DruckerPrager::update(const Tensor3& sigma, const Tensor3& strain_rate, const Tensor3& spin, double dt,
+                                   const Tensor3& extra_rate) const {
+  return update_stress(*this, sigma, strain_rate, spin, dt, extra_rate);
+}
+
+double DruckerPrager::yield_stress(const Tensor3& sigma) const {
+  const double p_I = std::max(-sigma.trace(), 0.0);  // p_I = −I₁ (compression)
+  return kappa + alpha_phi * p_I;
+}
+
+void DruckerPrager::limit_wall_contact(Tensor3& sigma) const {
+  // The wall–material contact has no adhesion in tension even for a cohesive material: its normal
+  // stresses are cut at I₁ = 0 (the cohesionless apex), its shear at the material's cone.
+  DruckerPrager contact = *this;
+  contact.kappa = 0.0;
+  tension_crack(contact, sigma);
+  return_to_yield(*this, sigma);
 }
 
 }  // namespace gransph

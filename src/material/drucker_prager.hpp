@@ -2,6 +2,8 @@
 // Elastic–perfectly plastic Drucker–Prager material (METHOD.md §1; Bui et al. 2008; I&G 3–11).
 // Pure functions of one particle's state: tension positive, full 3×3 stress (plane strain keeps
 // σ_zz). Nothing here knows about particles or neighbours.
+#include <cmath>
+
 #include "core/types.hpp"
 
 namespace gransph {
@@ -15,6 +17,19 @@ struct DruckerPrager {
 
   static DruckerPrager from_parameters(double E, double nu, double friction_deg,
                                        double dilatancy_deg, double cohesion);
+
+  // The material seam (material/material.hpp), defined below.
+  struct StressUpdate update(const Tensor3& sigma, const Tensor3& strain_rate, const Tensor3& spin, double dt,
+                             const Tensor3& extra_rate) const;
+  double yield_stress(const Tensor3& sigma) const;  // κ + α_φ p_I, p_I = max(−I₁, 0) (I&G 15)
+  void limit_wall_contact(Tensor3& sigma) const;    // tension cut at I₁ = 0, then the cone
+  double p_wave_speed(double density) const { return std::sqrt((K + 4.0 / 3.0 * G) / density); }
+  double bulk_modulus() const { return K; }
+  double shear_modulus() const { return G; }
+  // At the cone's apex I₁ = κ/α_φ (where the tension cut-off leaves a particle), within `tolerance` Pa.
+  bool is_stress_free(const Tensor3& sigma, double tolerance) const {
+    return sigma.trace() >= kappa / alpha_phi - tolerance;
+  }
 };
 
 double alpha_of_angle(double angle_deg);  // tan a / √(9 + 12 tan² a)

@@ -26,8 +26,7 @@ struct Stopwatch {
 template <int Dim>
 Solver<Dim>::Solver(const Case& c)
     : case_data_(c),
-      material_(DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle,
-                                               c.dilatancy_angle, c.cohesion)),
+      material_(material_from_case(c)),
       diffusion_{c.diffusion_model, c.eta_min, c.eta_max},
       kernel_(c.kernel_type, c.smoothing_length(), Dim),
       p_(build_particles<Dim>(c, domain_)),
@@ -35,7 +34,7 @@ Solver<Dim>::Solver(const Case& c)
       condition_(c.bed_condition),
       side_condition_(c.side_wall_condition),
       gravity_(V::Zero()),
-      c_p_(std::sqrt((material_.K + 4.0 / 3.0 * material_.G) / c.density)),
+      c_p_(material_.p_wave_speed(c.density)),
       h_(c.smoothing_length()),
       dx_(c.particle_spacing),
       rho0_(c.density),
@@ -214,7 +213,7 @@ template <int Dim>
 void Solver<Dim>::stress_update(double dt) {
   Stopwatch sw{timers_.stress};
   const std::size_t n = p_.n_material;
-  const double eta0 = material_.G * dt;  // μ_e Δt (I&G 13)
+  const double eta0 = material_.shear_modulus() * dt;  // μ_e Δt (I&G 13)
   const bool moving_walls = case_data_.setup_kind == Setup::simple_shear;
   const bool summation = summation_density_;
   const double W0 = kernel_.W(0.0);
@@ -275,7 +274,7 @@ void Solver<Dim>::stress_update(double dt) {
     const Tensor3 spin = embed<Dim>(0.5 * (grad_u - grad_u.transpose()));         // (I&G 5)
     // Stress diffusion ζ h c_p ∇²σ (Feng et al. 2021, as GeoDualSPHysics and SPHinXsys) joins the
     // elastic trial, before the corrections.
-    const StressUpdate s = update_stress(material_, sigma_a, strain_rate, spin, dt, zeta_hc * laplace_sigma);
+    const StressUpdate s = material_.update(sigma_a, strain_rate, spin, dt, zeta_hc * laplace_sigma);
     // With the stress diffusion the neighbours still read the old σ_a: written back below.
     (stress_diffusion ? sigma_new[a] : p_.sigma[a]) = s.sigma;
     p_.plastic_strain[a] += s.plastic_strain_increment;
@@ -309,10 +308,6 @@ void Solver<Dim>::boundary_stress() {
   // so the wall carries no shear traction.
   const std::size_t n = p_.n_material, N = p_.size();
   const V g = gravity_;
-  // The wall–material contact has no adhesion in tension even for a cohesive material: its
-  // normal stresses are cut at I₁ = 0 (the cohesionless apex), its shear at the material's cone.
-  DruckerPrager wall_contact = material_;
-  wall_contact.kappa = 0.0;
 #pragma omp parallel for schedule(static)
   for (std::size_t d = n; d < N; ++d) {
     Tensor3 sum = Tensor3::Zero();
@@ -339,8 +334,7 @@ void Solver<Dim>::boundary_stress() {
     // A wall cannot pull on a granular material: the extrapolated stress obeys a tension cut-off
     // and the yield surface (on a slope the gravity correction lowers the pressure at the
     // upslope wall and could otherwise turn it into tension).
-    tension_crack(wall_contact, s);
-    return_to_yield(material_, s);
+    material_.limit_wall_contact(s);
     p_.sigma[d] = s;
   }
 }
@@ -365,7 +359,7 @@ void Solver<Dim>::accelerations() {
     // nothing else that keeps them apart, and would clump at free surfaces and cracks.
     if (i < n && contact) {
       const double excess = p_.rho[i] / rho0_ - 1.0 - contact_threshold;
-      if (excess > 0.0) s_rho2[i].diagonal().array() -= material_.K * excess / (p_.rho[i] * p_.rho[i]);
+      if (excess > 0.0) s_rho2[i].diagonal().array() -= material_.bulk_modulus() * excess / (p_.rho[i] * p_.rho[i]);
     }
   }
 

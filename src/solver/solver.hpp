@@ -10,7 +10,7 @@
 #include "case/case.hpp"
 #include "case/geometry.hpp"
 #include "material/diffusion.hpp"
-#include "material/drucker_prager.hpp"
+#include "material/material.hpp"
 #include "particles/particles.hpp"
 #include "sph/kernel.hpp"
 #include "sph/neighbours.hpp"
@@ -57,7 +57,7 @@ class Solver {
   const Particles<Dim>& particles() const { return p_; }
   Particles<Dim>& particles() { return p_; }
   const Case& case_() const { return case_data_; }
-  const DruckerPrager& material() const { return material_; }
+  const Material& material() const { return material_; }
   const Kernel& kernel() const { return kernel_; }
   const Domain& domain() const { return domain_; }
   double time() const { return time_; }
@@ -89,7 +89,7 @@ class Solver {
   }
 
   Case case_data_;
-  DruckerPrager material_;
+  Material material_;
   DiffusionParameters diffusion_;
   Kernel kernel_;
   Domain domain_;
