@@ -9,6 +9,7 @@ add_library(gransph_solver STATIC
   case/geometry.cpp
   solver/solver.cpp
   solver/run.cpp
+  solver/schedule.cpp
   solver/solver_state.cpp
   io/checkpoint.cpp
   diagnostics/diagnostics.cpp

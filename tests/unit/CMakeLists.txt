@@ -4,6 +4,7 @@ add_executable(unit_tests
   test_drucker_prager.cpp
   test_case.cpp
   test_diagnostics.cpp
+  test_schedule.cpp
 )
 target_link_libraries(unit_tests PRIVATE gransph_solver gransph_catch_main)
 target_compile_definitions(unit_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
