@@ -10,11 +10,14 @@ add_library(gransph_solver STATIC
   solver/solver.cpp
   solver/run.cpp
   solver/schedule.cpp
+  solver/restart.cpp
   solver/solver_state.cpp
   io/checkpoint.cpp
   diagnostics/diagnostics.cpp
   io/atomic_file.cpp
   io/vtu_writer.cpp
+  io/output_folder.cpp
+  io/frame_output.cpp
 )
 target_include_directories(gransph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gransph_solver

@@ -1,0 +1,93 @@
+#include "io/frame_output.hpp"
+
+#include <cmath>
+#include <tuple>
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include "case/geometry.hpp"
+#include "io/atomic_file.hpp"
+
+namespace gransph {
+
+namespace fs = std::filesystem;
+
+namespace {
+FrontGeometry front_geometry_of(const Case& c, int dim) {
+  FrontGeometry g;
+  if (dim == 3 && c.column_shape == ColumnShape::cylinder) {
+    g.radial = true;
+    std::tie(g.x_axis, g.z_axis) = cylinder_axis(c);
+  }
+  return g;
+}
+}  // namespace
+
+template <int Dim>
+FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Particles<Dim>& initial, const Kernel& W,
+                              const DruckerPrager& material)
+    : dir_(dir),
+      name_(c.name),
+      dx_(c.particle_spacing),
+      gap_(W.support()),
+      inclination_(c.inclination),
+      shear_rate_(c.shear_rate),
+      simple_shear_(c.setup_kind == Setup::simple_shear),
+      front_geometry_(front_geometry_of(c, Dim)),
+      initial_front_(front_position(initial, dx_, gap_, front_geometry_)),
+      // Flowing: faster than twice the speed the case calls rest, so that particles jittering
+      // about rest do not count and the flowing set empties as the run comes to rest.
+      stress_free_(stress_free_test(material, 2.0 * c.rest_speed)),
+      pvd_(dir / (c.name + ".pvd")) {}
+
+template <int Dim>
+void FrameOutput<Dim>::continue_from(const Checkpoint<Dim>& ck) {
+  pvd_ = PvdFile(dir_ / (name_ + ".pvd"), ck.pvd_frames);
+  diagnostics_csv_ = ck.diagnostics_csv;
+  shear_csv_ = ck.shear_csv;
+  frames_ = ck.frames;
+}
+
+template <int Dim>
+void FrameOutput<Dim>::rewrite() const {
+  pvd_.write();
+  write_file_atomically(dir_ / "diagnostics.csv", diagnostics_csv_);
+  if (simple_shear_) write_file_atomically(dir_ / "shear.csv", shear_csv_);
+}
+
+template <int Dim>
+FrameDiagnostics FrameOutput<Dim>::write(const Particles<Dim>& p, double time) {
+  const double t0 = omp_get_wtime();
+  const std::string file = fmt::format("frames/{}_{:06d}.vtu", name_, frames_);
+  write_vtu(dir_ / file, p, {time, dx_, inclination_});
+  pvd_.add(time, file);
+  const FrameDiagnostics d = measure(p, time, dx_, gap_, initial_front_, stress_free_, front_geometry_);
+  // stress_free_fraction: an empty cell when nothing flows (undefined, not 0)
+  const std::string sf = std::isnan(d.stress_free_fraction) ? "" : fmt::format("{:.6g}", d.stress_free_fraction);
+  diagnostics_csv_ += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", d.time, d.front_position, d.runout,
+                              d.max_speed, d.kinetic_energy, d.max_height, sf);
+  write_file_atomically(dir_ / "diagnostics.csv", diagnostics_csv_);
+  if (simple_shear_) {
+    const ShearDiagnostics s = measure_shear(p, shear_rate_ * time);
+    shear_csv_ += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", time, s.shear_strain,
+                          s.shear_stress, s.sigma_xx, s.sigma_yy, s.sigma_zz, s.I1, s.sqrt_J2, s.plastic_strain);
+    write_file_atomically(dir_ / "shear.csv", shear_csv_);
+  }
+  ++frames_;
+  seconds_ += omp_get_wtime() - t0;
+  return d;
+}
+
+template <int Dim>
+void FrameOutput<Dim>::write_deposit_profile(const Particles<Dim>& p, const Kernel& W) const {
+  if (simple_shear_) return;
+  std::string profile = "x,height\n";
+  for (const auto& q : deposit_profile(p, W, dx_, gap_)) profile += fmt::format("{:.9g},{:.9g}\n", q.x, q.height);
+  write_file_atomically(dir_ / "deposit_profile.csv", profile);
+}
+
+template class FrameOutput<2>;
+template class FrameOutput<3>;
+
+}  // namespace gransph

@@ -1,0 +1,57 @@
+#pragma once
+// The frames of a run: at every output time a VTU in frames/, its entry in <case>.pvd and a row
+// of diagnostics.csv (and of shear.csv for simple shear), each file rewritten atomically; at the
+// end, deposit_profile.csv.
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "case/case.hpp"
+#include "diagnostics/diagnostics.hpp"
+#include "io/checkpoint.hpp"
+#include "io/vtu_writer.hpp"
+
+namespace gransph {
+
+inline constexpr std::string_view diagnostics_header =
+    "time,front_position,runout,max_speed,kinetic_energy,max_height,stress_free_fraction\n";
+inline constexpr std::string_view shear_header =
+    "time,shear_strain,shear_stress,sigma_xx,sigma_yy,sigma_zz,I1,sqrt_J2,plastic_strain\n";
+
+template <int Dim>
+class FrameOutput {
+ public:
+  // `initial` are the case's initial particles: the front is measured from where they start.
+  FrameOutput(const Case& c, const std::filesystem::path& dir, const Particles<Dim>& initial, const Kernel& W,
+              const DruckerPrager& material);
+
+  // Continues the frames and tables of a checkpoint.
+  void continue_from(const Checkpoint<Dim>& ck);
+  // Rewrites the pvd and the tables with what they hold (after a restart: as of the checkpoint;
+  // an interrupted run may have written more).
+  void rewrite() const;
+  // Writes the frame at `time` and its table rows; returns what was measured on it.
+  FrameDiagnostics write(const Particles<Dim>& p, double time);
+  void write_deposit_profile(const Particles<Dim>& p, const Kernel& W) const;
+
+  int frames() const { return frames_; }  // written so far (the next VTU's number)
+  double seconds() const { return seconds_; }  // wall time spent writing frames
+  const PvdFile& pvd() const { return pvd_; }
+  const std::string& diagnostics_csv() const { return diagnostics_csv_; }
+  const std::string& shear_csv() const { return shear_csv_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::string name_;
+  double dx_, gap_, inclination_, shear_rate_;
+  bool simple_shear_;
+  FrontGeometry front_geometry_;
+  double initial_front_;
+  StressFreeTest stress_free_;
+  PvdFile pvd_;
+  std::string diagnostics_csv_{diagnostics_header}, shear_csv_{shear_header};
+  int frames_ = 0;
+  double seconds_ = 0;
+};
+
+}  // namespace gransph

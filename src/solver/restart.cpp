@@ -1,0 +1,90 @@
+#include "solver/restart.hpp"
+
+#include <algorithm>
+#include <system_error>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+#include "io/frame_output.hpp"
+
+namespace gransph {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+template <int Dim>
+RestartPoint<Dim> load_newest_checkpoint(const fs::path& dir, const Case& c,
+                                         const std::function<void(const std::string&)>& warn) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw Error("cannot restart: " + dir.string() + " is not a folder (the output folder of an earlier run)");
+  const std::uint64_t hash = case_hash(c);
+  std::vector<RestartPoint<Dim>> valid;
+  std::vector<std::string> problems;
+  for (int slot = 0; slot < 2; ++slot) {
+    const fs::path f = checkpoint_path(dir, slot);
+    if (!fs::exists(f, ec)) continue;
+    try {
+      valid.push_back({read_checkpoint<Dim>(f, hash), f, slot});
+    } catch (const CheckpointError& e) {
+      problems.push_back(e.what());
+    }
+  }
+  if (valid.empty()) {
+    if (problems.empty())
+      throw Error("cannot restart: " + dir.string() + " holds no checkpoint (" +
+                  checkpoint_path(dir, 0).filename().string() + " or " + checkpoint_path(dir, 1).filename().string() +
+                  ")");
+    std::string all;
+    for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
+    throw Error("cannot restart: no usable checkpoint: " + all);
+  }
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < valid.size(); ++i)
+    if (valid[i].ck.steps > valid[best].ck.steps) best = i;
+  if (warn)
+    for (const auto& p : problems)
+      warn(fmt::format("refusing checkpoint {}; using {} (t = {:.6g} s) instead", p, valid[best].file.string(),
+                       valid[best].ck.time));
+  return std::move(valid[best]);
+}
+
+}  // namespace
+
+template <int Dim>
+RestartPoint<Dim> load_restart_point(const fs::path& dir, const Case& c,
+                                     const std::function<void(const std::string&)>& warn) {
+  RestartPoint<Dim> r = load_newest_checkpoint<Dim>(dir, c, warn);
+  const Checkpoint<Dim>& ck = r.ck;
+  const std::string ck_header = ck.diagnostics_csv.substr(0, ck.diagnostics_csv.find('\n') + 1);
+  if (ck_header != diagnostics_header)
+    throw Error(fmt::format("cannot restart: the checkpoint's diagnostics.csv has the columns {}, this gransph "
+                            "writes {} (a checkpoint of an older gransph); run the case again with --overwrite",
+                            ck_header.substr(0, ck_header.size() - 1),
+                            diagnostics_header.substr(0, diagnostics_header.size() - 1)));
+  if (ck.finished && c.end_time <= ck.time + 1e-12 * std::max(1.0, c.end_time))
+    throw Error(fmt::format("nothing to restart: the run in {} already finished ({}) at t = {:.6g} s; raise "
+                            "case.end_time to continue it, or use --overwrite to run it again",
+                            dir.string(), ck.stop_reason, ck.time));
+  return r;
+}
+
+template <int Dim>
+fs::path CheckpointSlots::write(const Checkpoint<Dim>& ck) {
+  const fs::path file = checkpoint_path(dir_, next_);
+  write_checkpoint(file, ck);
+  next_ = 1 - next_;
+  return file;
+}
+
+template RestartPoint<2> load_restart_point<2>(const fs::path&, const Case&,
+                                               const std::function<void(const std::string&)>&);
+template RestartPoint<3> load_restart_point<3>(const fs::path&, const Case&,
+                                               const std::function<void(const std::string&)>&);
+template fs::path CheckpointSlots::write<2>(const Checkpoint<2>&);
+template fs::path CheckpointSlots::write<3>(const Checkpoint<3>&);
+
+}  // namespace gransph

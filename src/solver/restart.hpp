@@ -1,0 +1,42 @@
+#pragma once
+// Checkpoints of a run in its output folder: the newest valid one to continue from, and the two
+// slots (checkpoint_A.bin / checkpoint_B.bin) written in turn, so that the newest valid
+// checkpoint is never the one being overwritten.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <utility>
+
+#include "case/case.hpp"
+#include "io/checkpoint.hpp"
+
+namespace gransph {
+
+template <int Dim>
+struct RestartPoint {
+  Checkpoint<Dim> ck;
+  std::filesystem::path file;
+  int slot = 0;
+};
+
+// The newest valid checkpoint in `dir`; a damaged or foreign one is reported through `warn` and
+// skipped. Refuses a checkpoint whose diagnostics.csv has other columns (an older gransph) and a
+// run that already finished at or after case.end_time.
+template <int Dim>
+RestartPoint<Dim> load_restart_point(const std::filesystem::path& dir, const Case& c,
+                                     const std::function<void(const std::string&)>& warn);
+
+class CheckpointSlots {
+ public:
+  // `next_slot`: where the next checkpoint goes (0: A); after a restart, never the slot continued from.
+  CheckpointSlots(std::filesystem::path dir, int next_slot) : dir_(std::move(dir)), next_(next_slot) {}
+  // Writes `ck` to the older slot; returns its file.
+  template <int Dim>
+  std::filesystem::path write(const Checkpoint<Dim>& ck);
+
+ private:
+  std::filesystem::path dir_;
+  int next_;
+};
+
+}  // namespace gransph
