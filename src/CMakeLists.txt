@@ -10,6 +10,7 @@ add_library(gransph_solver STATIC
   solver/solver.cpp
   solver/run.cpp
   solver/schedule.cpp
+  solver/interrupts.cpp
   solver/restart.cpp
   solver/solver_state.cpp
   io/checkpoint.cpp
@@ -18,6 +19,7 @@ add_library(gransph_solver STATIC
   io/vtu_writer.cpp
   io/output_folder.cpp
   io/frame_output.cpp
+  io/run_record.cpp
 )
 target_include_directories(gransph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gransph_solver

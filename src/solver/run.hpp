@@ -8,6 +8,7 @@
 #include <string>
 
 #include "case/case.hpp"
+#include "io/run_record.hpp"  // git_revision()
 
 namespace gransph {
 
@@ -56,6 +57,6 @@ struct RunResult {
 // kept). An interruption returns normally with status "interrupted" and `signal` set.
 RunResult run_case(const Case& c, const RunOptions& options);
 
-std::string git_revision();
+// git_revision(): io/run_record.hpp
 
 }  // namespace gransph

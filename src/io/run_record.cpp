@@ -1,0 +1,57 @@
+#include "io/run_record.hpp"
+
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include "io/atomic_file.hpp"
+
+#ifndef GRANSPH_GIT_REVISION
+#define GRANSPH_GIT_REVISION "unknown"
+#endif
+
+namespace gransph {
+
+std::string git_revision() { return GRANSPH_GIT_REVISION; }
+
+namespace {
+nlohmann::json to_json(const toml::table& t) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (auto* sub = v.as_table()) j[key] = to_json(*sub);
+    else if (v.is_floating_point()) j[key] = v.as_floating_point()->get();
+    else if (v.is_integer()) j[key] = v.as_integer()->get();
+    else if (v.is_boolean()) j[key] = v.as_boolean()->get();
+    else if (v.is_string()) j[key] = v.as_string()->get();
+  }
+  return j;
+}
+}  // namespace
+
+void write_run_record(const std::filesystem::path& dir, const Case& c, const RunRecord& r) {
+  nlohmann::json j;
+  j["status"] = r.status;
+  j["stop_reason"] = r.stop_reason;
+  j["case_file"] = c.file;
+  j["case"] = to_json(c.resolved);
+  j["material_particles"] = r.material_particles;
+  j["boundary_particles"] = r.boundary_particles;
+  j["steps"] = r.steps;
+  j["simulated_time"] = r.simulated_time;
+  j["wall_seconds"] = r.wall_seconds;
+  j["particle_steps_per_second"] = r.particle_steps_per_second;
+  j["threads"] = omp_get_max_threads();
+  j["git_revision"] = git_revision();
+  j["frames"] = r.frames;
+  j["frame_of_reference"] = "world: x horizontal, y vertical up; the bed is inclined by bed.inclination";
+  j["p_wave_speed"] = r.p_wave_speed;
+  j["smoothing_length"] = r.smoothing_length;
+  j["phase_seconds"] = r.phase_seconds;
+  if (!r.checkpoint.empty())
+    j["checkpoint"] = {{"file", r.checkpoint.filename().string()}, {"time", r.checkpoint_time}};
+  if (r.restarts > 0) j["restarts"] = r.restarts, j["restarted_from_time"] = r.restarted_from;
+  if (!r.command_line.empty()) j["command_line"] = r.command_line;
+  write_file_atomically(dir / "run.json", j.dump(2) + "\n");
+}
+
+}  // namespace gransph

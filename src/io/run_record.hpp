@@ -1,0 +1,33 @@
+#pragma once
+// The run record, run.json: what ran (the resolved case, the command line, the revision), how
+// far it got and how fast. Rewritten atomically when the run starts ("running") and ends.
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "case/case.hpp"
+
+namespace gransph {
+
+struct RunRecord {
+  std::string status, stop_reason;
+  std::size_t material_particles = 0, boundary_particles = 0;
+  long steps = 0;
+  double simulated_time = 0, wall_seconds = 0, particle_steps_per_second = 0;
+  int frames = 0;
+  double p_wave_speed = 0, smoothing_length = 0;
+  std::map<std::string, double> phase_seconds;  // wall time per phase of the step, and "output"
+  std::filesystem::path checkpoint;             // empty: none yet
+  double checkpoint_time = -1;
+  int restarts = 0;
+  double restarted_from = -1;
+  std::string command_line;  // empty: not recorded
+};
+
+// Writes dir/run.json; throws Error naming the file on failure.
+void write_run_record(const std::filesystem::path& dir, const Case& c, const RunRecord& r);
+
+std::string git_revision();
+
+}  // namespace gransph
