@@ -41,9 +41,9 @@ double diffusion_coefficient(const DiffusionParameters& p, const DruckerPrager& 
   if (p.model == Diffusion::dp) {
     yield_stress = m.yield_stress(sigma);  // (I&G 15), with cohesion
   } else {
-    // Savage's Mohr–Coulomb form (I&G 16) with the in-plane mean stress
-    const double p_2d = std::max(-0.5 * (sigma(0, 0) + sigma(1, 1)), 0.0);
-    yield_stress = p_2d * m.sin_phi;
+    // Savage's Mohr–Coulomb form (I&G 16) with the mean stress: in 2D the in-plane one
+    const double p_mean = p.dimension == 3 ? -sigma.trace() / 3.0 : -0.5 * (sigma(0, 0) + sigma(1, 1));
+    yield_stress = std::max(p_mean, 0.0) * m.sin_phi;
   }
   if (!(rate > 0.0)) return p.eta_max;
   return std::clamp(yield_stress / (2.0 * rate), p.eta_min, p.eta_max);

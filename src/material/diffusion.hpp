@@ -16,6 +16,7 @@ std::string to_string(Diffusion d);
 struct DiffusionParameters {
   Diffusion model = Diffusion::dp;
   double eta_min = 0.0, eta_max = 0.0;  // clip for dp and mc [Pa s]
+  int dimension = 2;                    // mc: the in-plane mean stress in 2D, −I₁/3 in 3D
 };
 
 // η for one particle. eta0 = μ_e Δt (Hooke's own diffusion, I&G 13).

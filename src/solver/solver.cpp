@@ -27,7 +27,7 @@ template <int Dim>
 Solver<Dim>::Solver(const Case& c)
     : case_data_(c),
       material_(material_from_case(c)),
-      diffusion_{c.diffusion_model, c.eta_min, c.eta_max},
+      diffusion_{c.diffusion_model, c.eta_min, c.eta_max, Dim},
       kernel_(c.kernel_type, c.smoothing_length(), Dim),
       p_(build_particles<Dim>(c, domain_)),
       driver_(c.setup_kind == Setup::simple_shear ? &Solver::step_prescribed_shear : &Solver::step_collapse),
