@@ -48,6 +48,11 @@ if(NOT GRANSPH_GIT_REVISION)
   set(GRANSPH_GIT_REVISION "unknown")
 endif()
 
+# Analytic reference values (header-only, src/reference/analytic.hpp, only <cmath>): the solver
+# library, the tests and the report (render/) all link it, so it is defined before either.
+add_library(gransph_reference INTERFACE)
+target_include_directories(gransph_reference INTERFACE ${PROJECT_SOURCE_DIR}/src)
+
 # The renderer first, so the command line can link it; the solver library never does.
 if(GRANSPH_RENDER)
   add_subdirectory(render)

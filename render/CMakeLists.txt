@@ -75,7 +75,7 @@ target_include_directories(gransph_report
   PRIVATE src)
 target_link_libraries(gransph_report
   PUBLIC CLI11::CLI11 gransph_render
-  PRIVATE OSMesa::OSMesa ${GRANSPH_REPORT_VTK_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE OSMesa::OSMesa ${GRANSPH_REPORT_VTK_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json gransph_reference)
 vtk_module_autoinit(TARGETS gransph_report MODULES ${GRANSPH_REPORT_VTK_LIBRARIES})
 
 add_executable(gransph-report report_main.cpp)
