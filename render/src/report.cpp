@@ -4,6 +4,7 @@
 #include "report_data.hpp"
 #include "report_measures.hpp"
 #include "report_plot.hpp"
+#include "reference/analytic.hpp"
 
 #include <fmt/format.h>
 
@@ -25,11 +26,7 @@ namespace {
 
 constexpr double deg = M_PI / 180;
 using Style = Series::Style;
-
-double alpha_of(double phi_deg) {
-  const double t = std::tan(phi_deg * deg);
-  return t / std::sqrt(9 + 12 * t * t);
-}
+namespace ref = gransph::reference;  // the analytic references, shared with the tests
 
 // A measured figure beside its reference and band.
 struct Figure {
@@ -183,9 +180,9 @@ struct Report {
     int colour = 0;
     for (const auto& r : runs) {
       if (r.shear.empty()) continue;
-      const double G = r.E / (2 * (1 + r.nu)), a = alpha_of(r.phi), p = r.shear_pressure, k0 = r.shear_k0;
-      const double I1 = -p * (1 + 2 * k0), J20 = std::pow((1 - k0) * p, 2) / 3;
-      const double tau_y = std::sqrt(std::pow(-a * I1, 2) - J20);
+      const double G = r.E / (2 * (1 + r.nu)), a = ref::drucker_prager_alpha(r.phi), p = r.shear_pressure, k0 = r.shear_k0;
+      const double kappa = ref::drucker_prager_kappa(r.cohesion, r.phi);
+      const double tau_y = ref::simple_shear_yield_k0(a, kappa, p, k0);  // k0 = 1: κ + 3α_φ p₀
       const auto gam = r.shear.column("shear_strain"), tau = r.shear.column("shear_stress"),
                  ep = r.shear.column("plastic_strain");
       Series meas{fmt::format("{} (φ {}°, K₀ {}, {})", r.name, num(r.phi, 3), num(k0, 2), r.diffusion), {}, {},
@@ -217,7 +214,8 @@ struct Report {
         if (iy > 0 && iy < ep.size())
           fig.push_back({r.id, "τ at the last elastic output row / (G γ)", "-", tau[iy - 1] / (G * gam[iy - 1]), 1.0,
                          0.99, 1.01, "elastic up to γ_y, 1 %"});
-        fig.push_back({r.id, "τ at γ = " + num(100 * gmax, 2) + " %", "Pa", tau.back(), tau_y, tau_y, -a * I1,
+        fig.push_back({r.id, "τ at γ = " + num(100 * gmax, 2) + " %", "Pa", tau.back(), tau_y, tau_y,
+                       ref::cone_sqrt_J2(a, kappa, ref::k0_state_I1(p, k0)),
                        "on the cone: between τ_y and 3 α_φ p_mean"});
       }
     }
@@ -290,12 +288,12 @@ struct Report {
       // whose strength in simple shear along the bed is κ + 3α_φ p (METHOD.md §5, ψ = 0), i.e. a
       // friction coefficient 3α_φ + κ/p with p the mean base pressure ρ g cos θ H.
       const double p_base = r.rho * r.g * std::cos(r.theta * deg) * r.height;
-      const double t_phi = std::tan(r.phi * deg), root = std::sqrt(9.0 + 12.0 * t_phi * t_phi);
-      const double mu_material = 3.0 * t_phi / root + 3.0 * r.cohesion / root / p_base;
+      const double mu_material = ref::base_shear_friction(ref::drucker_prager_alpha(r.phi),
+                                                          ref::drucker_prager_kappa(r.cohesion, r.phi), p_base);
       const double mu_bed = std::tan(r.bed_friction * deg);
       const bool material_limited = mu_material < mu_bed;
       const double mu = std::min(mu_bed, mu_material);
-      const double a_rigid = r.g * (std::sin(r.theta * deg) - std::cos(r.theta * deg) * mu);
+      const double a_rigid = ref::sliding_acceleration(r.g, r.theta, mu);
       Series rigid{fmt::format("{}: a = {} m/s²", material_limited ? "sliding on its own base" : "rigid block",
                                num(std::max(0.0, a_rigid), 3)), {}, {}, Style::dashed, colour};
       for (double t : s.x) rigid.x.push_back(t), rigid.y.push_back(0.5 * std::max(0.0, a_rigid) * t * t);
@@ -318,7 +316,7 @@ struct Report {
                          fmt::format("g(sin θ − cos θ μ), μ = 3α_φ + κ/p = {} < tan δ: the block shears at its base "
                                      "in the material; ±10 %", num(mu_material, 3))});
           // The friction the flowing base carries, from the same fit: μ = (g sin θ − a)/(g cos θ).
-          const double mu_fit = (r.g * std::sin(r.theta * deg) - a_fit) / (r.g * std::cos(r.theta * deg));
+          const double mu_fit = ref::sliding_friction(r.g, r.theta, a_fit);
           fig.push_back({r.id, "friction carried by the flowing base, (g sin θ − a)/(g cos θ)", "-", mu_fit, mu_material,
                          0.95 * mu_material, 1.05 * mu_material,
                          "3α_φ + κ/p, the material's simple-shear strength; ±5 % (issue 10)"});
@@ -371,7 +369,7 @@ struct Report {
   // plastically is in the band; and small beside the strains of order 1 of the wedge that slides,
   // so the band is caught as it forms, while the initial positions still describe it.
   void onset_failure(const Run& r, int colour, Chart& dep, std::vector<Figure>& fig) {
-    const double threshold = 0.05, beta = 45 + r.phi / 2;
+    const double threshold = 0.05, beta = ref::rankine_active_angle(r.phi);
     const FailurePlane onset = onset_failure_plane(r, threshold);
     Series band{fmt::format("{}: failure plane at the onset (ε̄_p ≥ {}, t = {} s)", r.name, num(threshold),
                             num(onset.time, 3)), {}, {}, Style::points, colour};
@@ -476,7 +474,7 @@ struct Report {
             unused;
         const double angle = failure(0.05 * r.height, line), angle20 = failure(0.2 * r.height, unused);
         dep.series.push_back(line);
-        const double beta = 45 + r.phi / 2, x_toe = r.width;
+        const double beta = ref::rankine_active_angle(r.phi), x_toe = r.width;
         if (k + 1 == runs.size())
           dep.series.push_back({fmt::format("Rankine active wedge, 45° + φ/2 = {}°", num(beta, 3)),
                                 {x_toe, x_toe - r.height / std::tan(beta * deg)}, {0.0, r.height}, Style::dashed, 8});
