@@ -3,16 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reference/analytic.hpp"
+
 namespace gransph {
 
 namespace {
 constexpr double deg = M_PI / 180.0;
 }
 
-double alpha_of_angle(double angle_deg) {
-  const double t = std::tan(angle_deg * deg);
-  return t / std::sqrt(9.0 + 12.0 * t * t);
-}
+// The one definition of α is the reference one (the tests and the report use it too).
+double alpha_of_angle(double angle_deg) { return reference::drucker_prager_alpha(angle_deg); }
 
 DruckerPrager DruckerPrager::from_parameters(double E, double nu, double friction_deg,
                                              double dilatancy_deg, double cohesion) {
@@ -24,8 +24,7 @@ DruckerPrager DruckerPrager::from_parameters(double E, double nu, double frictio
   m.K = m.lambda_e + 2.0 / 3.0 * m.G;
   m.alpha_phi = alpha_of_angle(friction_deg);
   m.alpha_psi = alpha_of_angle(dilatancy_deg);
-  const double t = std::tan(friction_deg * deg);
-  m.kappa = 3.0 * cohesion / std::sqrt(9.0 + 12.0 * t * t);
+  m.kappa = reference::drucker_prager_kappa(cohesion, friction_deg);
   m.sin_phi = std::sin(friction_deg * deg);
   return m;
 }

@@ -32,7 +32,7 @@ struct DruckerPrager {
   }
 };
 
-double alpha_of_angle(double angle_deg);  // tan a / √(9 + 12 tan² a)
+double alpha_of_angle(double angle_deg);  // tan a / √(9 + 12 tan² a): reference::drucker_prager_alpha
 
 struct Invariants {
   double I1;    // tr σ
