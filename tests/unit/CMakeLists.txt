@@ -5,7 +5,8 @@ add_executable(unit_tests
   test_case.cpp
   test_diagnostics.cpp
   test_schedule.cpp
+  test_reference.cpp
 )
-target_link_libraries(unit_tests PRIVATE gransph_solver gransph_catch_main)
+target_link_libraries(unit_tests PRIVATE gransph_solver gransph_reference gransph_catch_main)
 target_compile_definitions(unit_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(unit_tests PROPERTIES LABELS unit)

@@ -22,11 +22,7 @@ Tensor3 random_stress(std::mt19937& rng, double scale) {
 }  // namespace
 
 TEST_CASE("Drucker–Prager parameters match REFERENCE.md", "[material]") {
-  CHECK(alpha_of_angle(19.8) == Approx(0.11081).margin(1e-5));
-  CHECK(alpha_of_angle(21.9) == Approx(0.12154).margin(1e-5));
-  CHECK(alpha_of_angle(25.0) == Approx(0.13686).margin(1e-5));
-  CHECK(alpha_of_angle(30.0) == Approx(0.16013).margin(1e-5));
-  CHECK(alpha_of_angle(35.0) == Approx(0.18150).margin(1e-5));
+  // α_φ against REFERENCE.md's table, and the model's α and κ being the reference ones: test_reference.cpp.
   const auto m = DruckerPrager::from_parameters(5.84e6, 0.3, 30.0, 0.0, 0.0);
   CHECK(m.G == Approx(2.246e6).epsilon(1e-3));
   CHECK(m.K == Approx(5.84e6 / (3 * (1 - 0.6))).epsilon(1e-12));
