@@ -2,7 +2,7 @@
 # report engine (label render); the long runs and the report are scripts/validate.sh
 # (label validation: ctest -L validation, ≈ 30–60 min on 2 cores).
 add_executable(validation_tests test_block_on_slope.cpp)
-target_link_libraries(validation_tests PRIVATE gransph_solver gransph_catch_main)
+target_link_libraries(validation_tests PRIVATE gransph_solver gransph_reference gransph_catch_main)
 target_compile_definitions(validation_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(validation_tests PROPERTIES LABELS verification)
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "case/case.hpp"
+#include "reference/analytic.hpp"
 #include "solver/solver.hpp"
 
 using namespace gransph;
@@ -67,8 +68,7 @@ TEST_CASE("a solid block on a Coulomb bed inclined above its friction angle slid
     st4 += std::pow(t, 4), sdt2 += d * t * t;
   }
   const double a = 2.0 * sdt2 / st4;
-  const double deg = M_PI / 180.0;
-  const double exact = c.gravity * (std::sin(c.inclination * deg) - std::cos(c.inclination * deg) * std::tan(c.bed_friction_angle * deg));
+  const double exact = reference::rigid_block_acceleration(c.gravity, c.inclination, c.bed_friction_angle);
   // The bed's grip is tan δ times its push on every contact (per pair), so the block slides as a
   // rigid body; the normal load bounces by ±10 % about its mean as the block settles, which the fit
   // averages. ±5 %.
@@ -96,9 +96,7 @@ TEST_CASE("a cohesionless block on a bed steeper than its friction angle slides 
   // a = g (sin θ − 3α_φ cos θ) = 2.33 m/s². With the default η_max the flowing base carries that
   // strength (cases/README.md); without the diffusive term it carries 25 % less (a ≈ 3.1 m/s²,
   // outside the band). ±10 %: the block also spreads and its free faces slump.
-  const double deg = M_PI / 180.0, t = std::tan(c.friction_angle * deg);
-  const double mu = 3.0 * t / std::sqrt(9.0 + 12.0 * t * t);
-  const double expected = c.gravity * (std::sin(c.inclination * deg) - std::cos(c.inclination * deg) * mu);
+  const double expected = reference::granular_block_acceleration(c.gravity, c.inclination, c.friction_angle);
   INFO("acceleration " << a << " m/s², sliding on its base " << expected << " m/s²; displacement " << d_half
                        << " m at 0.2 s, " << d_end << " m at 0.4 s");
   CHECK(d_end > 3.0 * d_half);  // accelerating (t² gives 4×), not creeping to a stop

@@ -19,6 +19,7 @@
 
 #include "case/case.hpp"
 #include "diagnostics/diagnostics.hpp"
+#include "reference/analytic.hpp"
 #include "solver/run.hpp"
 #include "solver/solver.hpp"
 
@@ -83,7 +84,7 @@ TEST_CASE("3D simple shear, isotropic confinement: the bilinear τ(γ) of plane 
   // block must follow the same analytical curve as the 2D one (METHOD.md §5, REFERENCE.md).
   const Case c = load_case(cases + "simple_shear.toml", {{"case.dimension", "3"}, {"column.depth", "0.01"}});
   const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle, 0.0, 0.0);
-  const double tau_y = 3.0 * m.alpha_phi * c.shear_pressure;
+  const double tau_y = reference::simple_shear_yield_isotropic(m.alpha_phi, m.kappa, c.shear_pressure);
   REQUIRE(tau_y == Approx(4804.0).epsilon(1e-3));
   Solver<3> s(c);
   for (int k = 1; k <= 20; ++k) {
@@ -146,9 +147,7 @@ TEST_CASE("a solid 3D block on a Coulomb bed above its friction angle slides at 
     st4 += std::pow(t, 4), sdt2 += mean * t * t;
   }
   const double a = 2.0 * sdt2 / st4;
-  const double deg = M_PI / 180.0;
-  const double exact =
-      c.gravity * (std::sin(c.inclination * deg) - std::cos(c.inclination * deg) * std::tan(c.bed_friction_angle * deg));
+  const double exact = reference::rigid_block_acceleration(c.gravity, c.inclination, c.bed_friction_angle);
   INFO("acceleration " << a << " m/s², rigid Coulomb block " << exact << " m/s²");
   CHECK(a == Approx(exact).epsilon(0.05));  // as in 2D (the fit averages the settling bounce)
 }

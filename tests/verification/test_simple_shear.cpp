@@ -6,6 +6,7 @@
 
 #include "case/case.hpp"
 #include "diagnostics/diagnostics.hpp"
+#include "reference/analytic.hpp"
 #include "solver/solver.hpp"
 
 using namespace gransph;
@@ -35,7 +36,7 @@ TEST_CASE("simple shear, isotropic confinement: bilinear τ(γ) within 1 %", "[v
     const Case c = shear_case(phi, 1.0);
     const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, phi, 0.0, 0.0);
     REQUIRE(m.G == Approx(2.246e6).epsilon(1e-3));
-    const double tau_y_exact = 3.0 * m.alpha_phi * c.shear_pressure;
+    const double tau_y_exact = reference::simple_shear_yield_isotropic(m.alpha_phi, m.kappa, c.shear_pressure);
     REQUIRE(tau_y_exact == Approx(tau_y).epsilon(1e-3));
     const double gamma_y = tau_y_exact / m.G;
     shear(c, [&](double gamma, const ShearDiagnostics& d) {
@@ -52,8 +53,7 @@ TEST_CASE("simple shear, isotropic confinement: bilinear τ(γ) within 1 %", "[v
 TEST_CASE("simple shear from a K0 state yields at τ_y = √((κ − α_φ I₁)² − J₂,₀)", "[verification][shear]") {
   const Case c = shear_case(30.0, 0.5);
   const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, 30.0, 0.0, 0.0);
-  const double pv = c.shear_pressure, I1 = -pv * (1 + 2 * 0.5), J20 = 0.25 * pv * pv / 3.0;
-  const double tau_y = std::sqrt(std::pow(-m.alpha_phi * I1, 2) - J20);
+  const double tau_y = reference::simple_shear_yield_k0(m.alpha_phi, m.kappa, c.shear_pressure, 0.5);
   REQUIRE(tau_y == Approx(1386.8).epsilon(1e-3));  // REFERENCE.md
   const double gamma_y = tau_y / m.G;
   shear(c, [&](double gamma, const ShearDiagnostics& d) {
@@ -64,9 +64,10 @@ TEST_CASE("simple shear from a K0 state yields at τ_y = √((κ − α_φ I₁)
     } else {
       // On the cone from then on; τ keeps rising slowly as plastic flow relaxes the normal
       // stress difference, but never above the isotropic value 3α_φ p_mean.
-      CHECK(d.sqrt_J2 == Approx(-m.alpha_phi * d.I1).epsilon(1e-6));
+      const double on_cone = reference::cone_sqrt_J2(m.alpha_phi, m.kappa, d.I1);
+      CHECK(d.sqrt_J2 == Approx(on_cone).epsilon(1e-6));
       CHECK(d.shear_stress >= 0.99 * tau_y);
-      CHECK(d.shear_stress <= -m.alpha_phi * d.I1 * (1 + 1e-9));
+      CHECK(d.shear_stress <= on_cone * (1 + 1e-9));
     }
   });
 }
