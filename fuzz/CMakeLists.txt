@@ -14,7 +14,8 @@ find_package(fmt REQUIRED)
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 
 set(src ${CMAKE_CURRENT_SOURCE_DIR}/../src)
-add_executable(fuzz_case fuzz_case.cpp ${src}/case/case.cpp ${src}/material/drucker_prager.cpp)
+add_executable(fuzz_case fuzz_case.cpp ${src}/case/case.cpp ${src}/material/drucker_prager.cpp ${src}/material/diffusion.cpp
+                         ${src}/sph/kernel.cpp)
 target_include_directories(fuzz_case PRIVATE ${src} ${TOMLPP_INCLUDE_DIR})
 target_compile_definitions(fuzz_case PRIVATE TOML_HEADER_ONLY=1)
 # Known toml++ 3.3.0 (Debian 12) bugs, excluded so the fuzzer can look for ours:

@@ -546,8 +546,45 @@ std::pair<std::string, std::string> parse_override(const std::string& arg) {
   return {arg.substr(0, eq), arg.substr(eq + 1)};
 }
 
+// toml++ builds (and walks, recursively) one table per dot of a dotted key: a key thousands of
+// levels deep overflows the stack. gransph's keys are two levels deep; refuse anything deeper
+// than 64 before parsing: the dots of one key, outside strings, counted from the start of its line,
+// a '{' or a ',' to its '=' (keys cannot span lines; a float in an array adds one dot at most).
+static void check_key_depth(const std::string& text, const std::string& source_name) {
+  constexpr int max_depth = 64;
+  int line = 1, dots = 0;
+  char quote = 0;       // inside a one-line string: its quote character
+  bool multi = false;   // inside a multi-line string
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    const bool triple = i + 2 < text.size() && (ch == '"' || ch == '\'') && text[i + 1] == ch && text[i + 2] == ch;
+    if (ch == '\n') {
+      ++line, dots = 0;
+      if (!multi) quote = 0;
+    } else if (multi) {
+      if (triple && ch == quote) multi = false, quote = 0, i += 2;
+    } else if (quote) {
+      if (ch == '\\' && quote == '"') ++i;
+      else if (ch == quote) quote = 0;
+    } else if (triple) {
+      multi = true, quote = ch, i += 2;
+    } else if (ch == '"' || ch == '\'') {
+      quote = ch;
+    } else if (ch == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (ch == '=' || ch == '{' || ch == ',') {
+      dots = 0;
+    } else if (ch == '.' && ++dots > max_depth) {
+      throw CaseError(source_name, "", fmt::format("line {}: a key nested more than {} levels deep; allowed: "
+                                                   "[section] key = value (a dotted key at most {} levels)",
+                                                   line, max_depth, max_depth));
+    }
+  }
+}
+
 Case load_case_from_string(const std::string& text, const std::string& source_name, const Overrides& overrides) {
   toml::table raw;
+  check_key_depth(text, source_name);
   try {
     raw = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {

@@ -86,6 +86,13 @@ TEST_CASE("bad case files name the file, the key and what is allowed", "[case]")
                     Contains("did you mean 'eta_max'"));
   // unknown section
   CHECK_THAT(error_of(with("materials", "x = 1")), Contains("[materials]") && Contains("unknown section"));
+  // A dotted key thousands of levels deep would overflow toml++'s recursion: refused before parsing
+  // (the fuzzer's 47 kB "k.k.k…= 1"), while dots in strings, comments and numbers do not count.
+  std::string deep;
+  for (int i = 0; i < 20000; ++i) deep += "k.";
+  CHECK_THAT(error_of(deep + "k = 1\n"), Contains("line 1: a key nested more than 64 levels deep"));
+  std::string dots(200, '.');
+  CHECK_THAT(error_of(with("case", "name = \"" + dots + "\" # " + dots)), !Contains("nested"));
   // wrong type
   CHECK_THAT(error_of(with("case", "end_time = \"long\"")),
              Contains("[case] end_time") && Contains("expected number") && Contains("got a string"));
