@@ -212,11 +212,12 @@ struct Scene::Impl {
     grab->ShouldRerenderOff();  // render() renders once, then reads
   }
 
-  // An actor drawing `data` coloured by field `f` with splats of `radius` and `shader`.
+  // An actor drawing `data` coloured by field `f` with splats of `radius` and `shader` (or the
+  // mapper's default splat when null).
   vtkSmartPointer<vtkActor> field_actor(vtkPolyData* data, const FieldStyle& f, vtkLookupTable* lut,
                                         double radius, const char* shader) {
     auto mapper = disc_mapper(data, radius);
-    mapper->SetSplatShaderCode(shader);
+    if (shader) mapper->SetSplatShaderCode(shader);  // none: the mapper's own flat disc (2D)
     mapper->SetLookupTable(lut);
     mapper->SetScalarModeToUsePointFieldData();
     mapper->SelectColorArray(f.array.c_str());
@@ -252,17 +253,7 @@ Scene::Scene(const View2D& view, double disc_radius, const std::vector<FieldStyl
   // shows the pair asked for.
   for (const FieldStyle& f : fields) {
     auto lut = make_lookup_table(f.map, f.min, f.max, f.log);
-    auto mapper = disc_mapper(s.material, disc_radius);
-    mapper->SetLookupTable(lut);
-    mapper->SetScalarModeToUsePointFieldData();
-    mapper->SelectColorArray(f.array.c_str());
-    mapper->SetScalarRange(f.min, f.max);
-    mapper->UseLookupTableScalarRangeOn();
-    auto actor = vtkSmartPointer<vtkActor>::New();
-    actor->SetMapper(mapper);
-    flat_colours(actor);
-    s.renderer->AddActor(actor);
-    s.field_actors.push_back(actor);
+    s.field_actors.push_back(s.field_actor(s.material, f, lut, disc_radius, nullptr));
 
     s.add_bar(f, lut, w, h);
   }

@@ -99,4 +99,13 @@ long non_background(vtkImageData* image, int x0, int x1, int y0, int y1) {
   return n;
 }
 
+Options options_for(const std::filesystem::path& dir, int w, int h) {
+  Options o;
+  o.out_dir = dir.string();
+  o.width = w;
+  o.height = h;
+  o.quiet = true;
+  return o;
+}
+
 }  // namespace gransph::render::testing

@@ -2,6 +2,7 @@
 // to look at the pictures rendered from them.
 #pragma once
 
+#include "gransph/render/render.hpp"
 #include "synthetic_series.hpp"
 
 #include <vtkImageData.h>
@@ -33,6 +34,9 @@ inline constexpr int box3d_n[3] = {30, 20, 10};
 inline std::array<double, 3> box3d_at(int i, int j, int k) {
   return {(i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx};
 }
+
+// Render options for the run in `dir` at w x h pixels, quiet.
+Options options_for(const std::filesystem::path& dir, int w, int h);
 
 // A fresh, empty folder under the system temp folder; removed by the destructor unless
 // GRANSPH_RENDER_TEST_KEEP is set (then its path is printed).

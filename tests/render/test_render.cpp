@@ -29,15 +29,6 @@ std::array<double, 4> bounds_of(const synthetic::Particles& p) {
   return b;
 }
 
-Options options_for(const fs::path& dir, int w, int h) {
-  Options o;
-  o.out_dir = dir.string();
-  o.width = w;
-  o.height = h;
-  o.quiet = true;
-  return o;
-}
-
 // Renders two_blocks(degrees) (two frames) and checks both fields' first pictures.
 void check_two_blocks(double degrees, int w, int h, bool spacing_in_file) {
   REQUIRE(display_unset);

@@ -34,15 +34,6 @@ double max_strain(const synthetic::Particles& p) {
   return m;
 }
 
-Options options_for(const fs::path& dir, int w, int h) {
-  Options o;
-  o.out_dir = dir.string();
-  o.width = w;
-  o.height = h;
-  o.quiet = true;
-  return o;
-}
-
 std::array<double, 3> colour_of(ColourMap map, double max, double value) {
   auto lut = make_lookup_table(map, 0, max, false);
   std::array<double, 3> c;
