@@ -446,9 +446,10 @@ class Loader {
       fail("material", "dilatancy_angle", fmt::format("{} deg exceeds friction_angle = {} deg; allowed: 0 <= ψ <= φ",
                                                       c.dilatancy_angle, c.friction_angle));
     if (c.dimension == 2) {
-      for (const char* k : {"shape", "depth", "radius"})
-        if (k == std::string("shape") ? c.shape != "box" : (k == std::string("depth") ? c.depth : c.radius) > 0.0)
-          fail("column", k, "is for 3D only; allowed: set case.dimension = 3, or leave the key out in 2D");
+      const std::pair<const char*, bool> three_d_only[] = {
+          {"shape", c.shape != "box"}, {"depth", c.depth > 0.0}, {"radius", c.radius > 0.0}};
+      for (const auto& [key, set] : three_d_only)
+        if (set) fail("column", key, "is for 3D only; allowed: set case.dimension = 3, or leave the key out in 2D");
     }
     if (c.dimension == 3 && c.shape == "box" && !(c.depth > 0.0))
       fail("column", "depth", "is 0; allowed: 0 < value <= 1000 [m] (required when case.dimension = 3)");

@@ -13,7 +13,6 @@ namespace gransph {
 
 namespace {
 constexpr double deg = M_PI / 180.0;
-constexpr double inf = std::numeric_limits<double>::infinity();
 
 struct Stopwatch {
   double& sink;
@@ -424,9 +423,9 @@ void Solver<Dim>::check_domain() const {
 #pragma omp parallel for reduction(min : bad)
   for (std::size_t a = 0; a < n; ++a) {
     const V& x = p_.x[a];
-    if (!x.allFinite() || !p_.u[a].allFinite() || x.x() < d.xmin || x.x() > d.xmax || x.y() < d.ymin ||
-        x[Dim - 1] < (Dim == 3 ? d.zmin : -inf) || x[Dim - 1] > (Dim == 3 ? d.zmax : inf))
-      bad = std::min(bad, a);
+    bool out = !x.allFinite() || !p_.u[a].allFinite() || x.x() < d.xmin || x.x() > d.xmax || x.y() < d.ymin;
+    if constexpr (Dim == 3) out = out || x.z() < d.zmin || x.z() > d.zmax;
+    if (out) bad = std::min(bad, a);
   }
   if (bad == n) return;
   const V& x = p_.x[bad];
