@@ -56,13 +56,19 @@ double plastic_multiplier(const DruckerPrager& m, const Tensor3& sigma, const Te
   return lambda_dot > 0.0 ? lambda_dot : 0.0;        // unloading is elastic
 }
 
-double tension_crack(const DruckerPrager& m, Tensor3& sigma) {
-  // Apex of the cone at I₁ = κ/α_φ: shift the normal stresses back to it (shear unchanged).
+namespace {
+// Past the apex I₁ = κ/α_φ of a cone: shift the normal stresses back to it (shear unchanged).
+void cut_at_apex(double alpha_phi, double kappa, Tensor3& sigma) {
   const double I1 = sigma.trace();
-  if (m.alpha_phi > 0.0 && -m.alpha_phi * I1 + m.kappa < 0.0) {
-    const double shift = (I1 - m.kappa / m.alpha_phi) / 3.0;
+  if (alpha_phi > 0.0 && -alpha_phi * I1 + kappa < 0.0) {
+    const double shift = (I1 - kappa / alpha_phi) / 3.0;
     sigma.diagonal().array() -= shift;
   }
+}
+}  // namespace
+
+double tension_crack(const DruckerPrager& m, Tensor3& sigma) {
+  cut_at_apex(m.alpha_phi, m.kappa, sigma);
   return 0.0;  // purely volumetric: no equivalent (deviatoric) plastic strain
 }
 
@@ -112,9 +118,7 @@ double DruckerPrager::yield_stress(const Tensor3& sigma) const {
 void DruckerPrager::limit_wall_contact(Tensor3& sigma) const {
   // The wall–material contact has no adhesion in tension even for a cohesive material: its normal
   // stresses are cut at I₁ = 0 (the cohesionless apex), its shear at the material's cone.
-  DruckerPrager contact = *this;
-  contact.kappa = 0.0;
-  tension_crack(contact, sigma);
+  cut_at_apex(alpha_phi, 0.0, sigma);
   return_to_yield(*this, sigma);
 }
 

@@ -103,9 +103,7 @@ void Solver<Dim>::step_prescribed_shear(double dt) {
   update_neighbours();
   prescribe_shear_velocity();
   stress_update(dt);
-  time_ += dt;
-  last_dt_ = dt;
-  ++steps_;
+  advance_clock(dt);
 }
 
 template <int Dim>
@@ -117,9 +115,7 @@ void Solver<Dim>::step_collapse(double dt) {
   boundary_stress();
   accelerations();
   kick(dt);
-  time_ += dt;
-  last_dt_ = dt;
-  ++steps_;
+  advance_clock(dt);
 }
 
 template <int Dim>

@@ -80,6 +80,7 @@ class Solver {
   void update_neighbours();
   static constexpr double neighbour_skin_ratio = 0.1;  // skin / kernel support
   void prescribe_shear_velocity();
+  void advance_clock(double dt) { time_ += dt, last_dt_ = dt, ++steps_; }
   void check_domain() const;
   // The condition of dummy particle d: the side walls' in 3D (normal along z), else the bed's.
   BedCondition condition_of(std::size_t d) const {
