@@ -49,7 +49,7 @@ std::size_t bytes(const std::vector<T>& v) {
 template <int Dim>
 std::size_t particle_bytes(const Particles<Dim>& p) {
   std::size_t sum = 0;
-  Particles<Dim>::for_each_field(p, [&](const char*, const auto& v, FieldRange) { sum += bytes(v); });
+  Particles<Dim>::for_each_field(p, [&](const auto& v, const Field&) { sum += bytes(v); });
   return sum;
 }
 
@@ -93,7 +93,7 @@ int run_child(const ChildArgs& a) {
   const Particles<Dim>& p = s.particles();
   const fs::path vtu = fs::temp_directory_path() / fmt::format("gransph_bench_{}.vtu", ::getpid());
   const double v0 = omp_get_wtime();
-  write_vtu(vtu, p, {s.time(), c.particle_spacing, c.inclination});
+  write_vtu(vtu, p, {s.time(), c.particle_spacing, s.bed()});
   const double vtu_seconds = omp_get_wtime() - v0;
   std::error_code ec;
   fs::remove(vtu, ec);

@@ -1,6 +1,7 @@
 # The solver library: everything but the command line. It never links rendering.
 add_library(gransph_solver STATIC
   sph/kernel.cpp
+  bed/bed.cpp
   sph/neighbours.cpp
   material/drucker_prager.cpp
   material/diffusion.cpp

@@ -9,6 +9,7 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <utility>
 #include <variant>
 
 #include <fmt/format.h>
@@ -22,7 +23,8 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-using Field = std::variant<double Case::*, int Case::*, bool Case::*, std::string Case::*>;
+using Points = std::vector<std::array<double, 2>>;
+using Field = std::variant<double Case::*, int Case::*, bool Case::*, std::string Case::*, Points Case::*>;
 struct Required {};
 struct Computed {
   const char* rule;  // how the default follows from other keys (documentation)
@@ -84,11 +86,18 @@ const std::vector<Spec>& schema() {
        false, false, {}, "3D box: the column's extent across the bed (z)"},
       {"column", "radius", &Case::radius, Computed{"required when shape = \"cylinder\""}, "m", 0.0, 1e3, false, false,
        {}, "cylinder: the column's radius"},
+      {"column", "position", &Case::position, 0.0, "m", 0.0, 1e4, false, false, {},
+       "arc length along the bed of the column's upslope face (0: against the back wall)"},
       // [bed]
       {"bed", "inclination", &Case::inclination, 0.0, "deg", 0.0, 80.0, false, false, {},
        "bed angle θ from the horizontal; material runs down the slope"},
-      {"bed", "length", &Case::length, Computed{"required when setup = collapse"}, "m", 0.0, 1e4, true, false, {},
-       "bed length from the back wall; a particle passing its end stops the run"},
+      {"bed", "profile", &Case::profile, Computed{"bed.profile_file, else none (a straight bed)"}, "m", -inf, inf, false,
+       false, {}, "terrain (2D): the bed through these world points [[x, y], ...], x increasing, from the foot of the "
+                  "back wall; sets bed.inclination (of its first segment) and bed.length (its arc length)"},
+      {"bed", "profile_file", &Case::profile_file, "", "", -inf, inf, false, false, {},
+       "bed.profile from a CSV file of x,y rows [m] (a header line allowed), relative to the case file"},
+      {"bed", "length", &Case::length, Computed{"required when setup = collapse, unless bed.profile"}, "m", 0.0, 1e4, true,
+       false, {}, "bed length from the back wall; a particle passing its end stops the run"},
       {"bed", "condition", &Case::condition, "no-slip", "", -inf, inf, false, false,
        {"no-slip", "free-slip", "friction"}, "bed and wall condition"},
       {"bed", "friction_angle", &Case::bed_friction_angle, Computed{"material.friction_angle"}, "deg", 0.0, 89.0,
@@ -97,6 +106,11 @@ const std::vector<Spec>& schema() {
        "height of the back wall (and front wall)"},
       {"bed", "front_wall", &Case::front_wall, false, "", -inf, inf, false, false, {},
        "close the column's front with a wall too (a box: the column at rest)"},
+      {"bed", "runout_length", &Case::runout_length, 0.0, "m", 0.0, 1e4, false, false, {},
+       "a horizontal run-out zone this long after the straight bed (a flume: the slope at bed.inclination, then level); "
+       "0: none"},
+      {"bed", "back_wall", &Case::back_wall, true, "", -inf, inf, false, false, {},
+       "a wall at the bed's start (s = 0); false: the bed just begins there"},
       {"bed", "width", &Case::bed_width, Computed{"column.depth (box), bed.length (cylinder)"}, "m", 0.0, 1e4, false,
        false, {}, "3D: the bed's extent across (z from 0); the box column lies in its middle"},
       {"bed", "side_walls", &Case::side_walls, Computed{"true for a box, false for a cylinder"}, "", -inf, inf, false,
@@ -120,7 +134,7 @@ const std::vector<Spec>& schema() {
       {"numerics", "diffusion", &Case::diffusion, "dp", "", -inf, inf, false, false,
        {"dp", "mc", "eta0", "none", "artificial_viscosity"},
        "stabilisation: dp (Drucker–Prager η, I&G), mc (Mohr–Coulomb η), eta0 (μ_eΔt), none, or Monaghan artificial viscosity"},
-      {"numerics", "eta_max", &Case::eta_max, Computed{"(κ + α_φ ρ g cosθ H) / (4 √(g/H)): η_DP at the column base at |ε̇| = 2√(g/H); simple shear: τ_y/γ̇"}, "Pa s",
+      {"numerics", "eta_max", &Case::eta_max, Computed{"(κ + α_φ ρ g cosθ H) / (4 √(g/H)): η_DP at the column base (θ: the bed under it) at |ε̇| = 2√(g/H); simple shear: τ_y/γ̇"}, "Pa s",
        0.0, inf, false, false, {}, "upper clip of η (dp, mc)"},
       {"numerics", "eta_min", &Case::eta_min, Computed{"1e-3 * eta_max"}, "Pa s", 0.0, inf, false, false, {},
        "lower clip of η (dp, mc)"},
@@ -156,7 +170,8 @@ std::string type_name(const Field& f) {
     case 0: return "number";
     case 1: return "integer";
     case 2: return "boolean";
-    default: return "string";
+    case 3: return "string";
+    default: return "array of [x, y] points";
   }
 }
 
@@ -186,6 +201,7 @@ std::string allowed_text(const Spec& s) {
   }
   if (s.field.index() == 2) return "true or false";
   if (s.field.index() == 3) return "a string";
+  if (s.field.index() == 4) return "[[x, y], ...]: at least 2 points, x increasing [m]";
   if (s.min == -inf && s.max == inf) return "any " + type_name(s.field);
   std::string lo = s.min == -inf ? "" : fmt_number(s.min) + (s.min_open ? " < " : " <= ");
   std::string hi = s.max == inf ? "" : (s.max_open ? " < " : " <= ") + fmt_number(s.max);
@@ -309,6 +325,7 @@ class Loader {
         assign_default(c, spec);
       }
     }
+    resolve_profile(c, raw);  // before the computed defaults: bed.length and eta_max follow from it
     for (const Spec* spec : computed) compute_default(c, *spec);
     parse_choices(c);
     check_consistency(c);
@@ -317,6 +334,102 @@ class Loader {
   }
 
  private:
+  // [[x, y], ...] as points (finite numbers).
+  Points points(const Spec& s, const toml::node& n, const std::string& want) const {
+    const toml::array* a = n.as_array();
+    if (!a) fail(s.section, s.key, want);
+    Points out;
+    for (std::size_t k = 0; k < a->size(); ++k) {
+      const toml::array* q = (*a)[k].as_array();
+      std::optional<double> x, y;
+      auto num = [](const toml::node& v) -> std::optional<double> {
+        if (v.is_floating_point()) return v.as_floating_point()->get();
+        if (v.is_integer()) return static_cast<double>(v.as_integer()->get());
+        return std::nullopt;
+      };
+      if (q && q->size() == 2) x = num((*q)[0]), y = num((*q)[1]);
+      if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y))
+        fail(s.section, s.key, fmt::format("point {} is not a pair of finite numbers [x, y]; allowed: {}", k + 1,
+                                           allowed_text(s)));
+      out.push_back({*x, *y});
+    }
+    return out;
+  }
+
+  // bed.profile_file: x,y rows (a first line that is not two numbers is a header), relative to the
+  // case file's folder.
+  Points read_profile(const std::string& file) const {
+    namespace fs = std::filesystem;
+    const fs::path path = fs::path(file).is_absolute() ? fs::path(file) : fs::path(source_).parent_path() / file;
+    std::ifstream in(path);
+    if (!in) fail("bed", "profile_file", "cannot read \"" + printable(path.string()) + "\"; allowed: a CSV file of x,y rows");
+    Points out;
+    std::string line;
+    bool first = true;  // the first line that is not blank or a comment may be a header
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+      double x = 0, y = 0;
+      char comma = 0, rest = 0;
+      std::istringstream ss(line);
+      const bool ok = (ss >> x >> comma >> y) && comma == ',' && !(ss >> rest) && std::isfinite(x) && std::isfinite(y);
+      if (!ok && std::exchange(first, false)) continue;  // a header
+      first = false;
+      if (!ok)
+        fail("bed", "profile_file", fmt::format("{} line {}: \"{}\" is not x,y; allowed: two numbers [m] separated by a "
+                                                "comma", printable(path.string()), n, printable(line)));
+      out.push_back({x, y});
+    }
+    return out;
+  }
+
+  // The bed's inclination under the middle of the column [deg]: bed.inclination, or on a profile
+  // that of the segment the column stands on.
+  static double inclination_under_column(const Case& c) {
+    const double mid = c.position + 0.5 * c.width;
+    double s = 0.0;
+    for (std::size_t k = 1; k < c.profile.size(); ++k) {
+      const double dx = c.profile[k][0] - c.profile[k - 1][0], dy = c.profile[k][1] - c.profile[k - 1][1];
+      s += std::hypot(dx, dy);
+      if (mid <= s || k + 1 == c.profile.size()) return std::atan2(-dy, dx) * 180.0 / M_PI;
+    }
+    return c.inclination;
+  }
+
+  // A terrain profile sets the bed's inclination (of its first segment) and length (its arc
+  // length); both keys are the profile's then, and may not be given too.
+  void resolve_profile(Case& c, const toml::table& raw) const {
+    const bool inline_profile = raw["bed"]["profile"].node() != nullptr;
+    if (inline_profile && !c.profile_file.empty())
+      fail("bed", "profile_file", "given with bed.profile; allowed: one of the two");
+    if (!c.profile_file.empty()) c.profile = read_profile(c.profile_file);
+    if (c.profile.empty()) return;
+    const char* key = inline_profile ? "profile" : "profile_file";
+    if (c.runout_length > 0.0) fail("bed", "runout_length", std::string("is for a straight bed; allowed: 0 with bed.") + key);
+    if (c.dimension != 2) fail("bed", key, "is for 2D only (3D terrain is not built yet); allowed: case.dimension = 2");
+    if (c.profile.size() < 2)
+      fail("bed", key, fmt::format("has {} point{}; allowed: at least 2", c.profile.size(), c.profile.size() == 1 ? "" : "s"));
+    double length = 0.0;
+    for (std::size_t k = 1; k < c.profile.size(); ++k) {
+      const double dx = c.profile[k][0] - c.profile[k - 1][0], dy = c.profile[k][1] - c.profile[k - 1][1];
+      if (!(dx > 0.0))
+        fail("bed", key, fmt::format("point {} (x = {} m) does not lie beyond point {} (x = {} m); allowed: x increasing",
+                                     k + 1, c.profile[k][0], k, c.profile[k - 1][0]));
+      length += std::hypot(dx, dy);
+    }
+    const double dx0 = c.profile[1][0] - c.profile[0][0], dy0 = c.profile[1][1] - c.profile[0][1];
+    const double inclination = std::atan2(-dy0, dx0) * 180.0 / M_PI;
+    // Given too (a resolved case read back), they must be the profile's.
+    const std::pair<const char*, double> implied[] = {{"inclination", inclination}, {"length", length}};
+    for (const auto& [k, v] : implied)
+      if (const toml::node* n = raw["bed"][k].node(); n && !(std::abs(n->value_or(0.0) - v) <= 1e-9 * std::max(1.0, v)))
+        fail("bed", k, fmt::format("is set by bed.{} ({:.10g}); allowed: leave it out with a profile", key, v));
+    c.inclination = inclination;
+    c.length = length;
+    if (c.inclination < 0.0 || c.inclination > 80.0)
+      fail("bed", key, fmt::format("its first segment rises at {:.3g} deg; allowed: a first segment level or falling "
+                                   "(0 to 80 deg down towards +x)", -c.inclination));
+  }
+
   void check_unknown(const toml::table& raw) const {
     const auto known_sections = sections();
     for (const auto& [sec_key, sec_node] : raw) {
@@ -362,6 +475,8 @@ class Loader {
           } else if constexpr (std::is_same_v<T, bool>) {
             if (!n.is_boolean()) fail(s.section, s.key, want);
             c.*member = n.as_boolean()->get();
+          } else if constexpr (std::is_same_v<T, Points>) {
+            c.*member = points(s, n, want);
           } else {
             if (!n.is_string()) fail(s.section, s.key, want);
             const std::string v = n.as_string()->get();
@@ -380,6 +495,7 @@ class Loader {
           if constexpr (std::is_same_v<T, double>) c.*member = std::get<double>(s.def);
           else if constexpr (std::is_same_v<T, int>) c.*member = std::get<int>(s.def);
           else if constexpr (std::is_same_v<T, bool>) c.*member = std::get<bool>(s.def);
+          else if constexpr (std::is_same_v<T, Points>) c.*member = {};
           else c.*member = std::get<const char*>(s.def);
         },
         s.field);
@@ -395,7 +511,10 @@ class Loader {
       c.width = 2.0 * c.radius;  // radius is given (else its own default fails below)
     } else if (key == "column.k0") {
       c.k0 = 1.0 - std::sin(c.friction_angle * M_PI / 180.0);
+    } else if (key == "bed.profile") {
+      // read from bed.profile_file, if any, by resolve_profile
     } else if (key == "bed.length") {
+      if (!c.profile.empty()) return;  // its arc length (resolve_profile)
       if (c.setup == "collapse") fail(s.section, s.key, "missing; required when setup = \"collapse\", " + allowed_text(s));
       c.length = c.width;
     } else if (key == "bed.friction_angle") {
@@ -412,7 +531,7 @@ class Loader {
         c.eta_max = (m.kappa + 3.0 * m.alpha_phi * c.shear_pressure) / c.shear_rate;
       } else {
         const double g = std::max(c.gravity, 1e-3);
-        const double p_base = c.density * g * std::cos(c.inclination * M_PI / 180.0) * c.height;
+        const double p_base = c.density * g * std::cos(inclination_under_column(c) * M_PI / 180.0) * c.height;
         c.eta_max = (m.kappa + m.alpha_phi * p_base) / (2.0 * 2.0 * std::sqrt(g / c.height));
       }
     } else if (key == "column.depth") {
@@ -463,7 +582,7 @@ class Loader {
     if (dx > min_extent / 4.0)
       fail("numerics", "particle_spacing", fmt::format("{} m leaves fewer than 4 particles across the column "
                                                        "({} m); allowed: value <= {} m", dx, min_extent, min_extent / 4.0));
-    double cells = (c.length + 2 * c.wall_height) * c.wall_height / (dx * dx);
+    double cells = (c.length + c.runout_length + 2 * c.wall_height) * c.wall_height / (dx * dx);
     if (c.dimension == 3) cells *= (c.bed_width + 6 * dx) / dx;
     if (cells > 5e7)
       fail("numerics", "particle_spacing", fmt::format("{} m would need about {:.2g} particles; allowed: at most 5e7", dx, cells));
@@ -477,8 +596,22 @@ class Loader {
       fail("numerics", "particle_spacing", fmt::format("{} m does not divide bed.width = {} m into whole particles "
                                                        "(the side walls stand at its edges)", dx, c.bed_width));
     if (c.setup == "collapse") {
-      if (c.length < c.width)
-        fail("bed", "length", fmt::format("{} m is shorter than column.width = {} m; allowed: value >= column.width", c.length, c.width));
+      if (c.length < c.position + c.width)
+        fail(c.profile.empty() ? "bed" : "column", c.profile.empty() ? "length" : "position",
+             fmt::format("the column's base [{}, {}] m along the bed runs past the bed's end ({} m); allowed: "
+                         "column.position + column.width <= {} m", c.position, c.position + c.width, c.length, c.length));
+      if (c.position > 0.0 && c.shape == "cylinder")
+        fail("column", "position", "is for a box column (a cylinder stands in the middle of the bed); allowed: 0");
+      if (!c.profile.empty()) check_profile(c);
+      if (c.runout_length > 0.0 && c.inclination > 45.0)
+        fail("bed", "runout_length", fmt::format("follows a slope of {} deg: a kink sharper than 45 deg; allowed: "
+                                                 "bed.inclination <= 45 with a run-out zone", c.inclination));
+      if (c.runout_length > 0.0 && c.runout_length < 2.0 * c.smoothing_length())
+        fail("bed", "runout_length", fmt::format("{} m is shorter than the kernel support 2h = {} m; allowed: 0, or at "
+                                                 "least 2h", c.runout_length, 2.0 * c.smoothing_length()));
+      if (c.front_wall && (c.position > 0.0 || !c.profile.empty()))
+        fail("bed", "front_wall", "closes a column standing against the back wall of a straight bed; allowed: false "
+                                  "with column.position > 0 or a bed.profile");
       if (c.dimension == 3 && c.bed_width < c.column_across() - 1e-9 * c.bed_width)
         fail("bed", "width", fmt::format("{} m is narrower than the column ({} m across); allowed: value >= {} m", c.bed_width,
                                          c.column_across(), c.column_across()));
@@ -510,6 +643,34 @@ class Loader {
                        "allowed: a K₀ closer to 1", k0, c.friction_angle));
   }
 
+  // A profile the dummy layers can follow at this spacing, with the column on one straight segment.
+  void check_profile(const Case& c) const {
+    const char* key = c.profile_file.empty() ? "profile" : "profile_file";
+    const double support = 2.0 * c.smoothing_length();
+    double s = 0.0;
+    for (std::size_t k = 1; k < c.profile.size(); ++k) {
+      const double dx = c.profile[k][0] - c.profile[k - 1][0], dy = c.profile[k][1] - c.profile[k - 1][1];
+      const double len = std::hypot(dx, dy);
+      if (len < support)
+        fail("bed", key, fmt::format("segment {} (points {}–{}) is {:.4g} m long, shorter than the kernel support 2h = "
+                                     "{:.4g} m; allowed: segments at least 2h long at this spacing", k, k, k + 1, len,
+                                     support));
+      if (k + 1 < c.profile.size()) {
+        const double ex = c.profile[k + 1][0] - c.profile[k][0], ey = c.profile[k + 1][1] - c.profile[k][1];
+        const double turn = std::abs(std::atan2(dx * ey - dy * ex, dx * ex + dy * ey)) * 180.0 / M_PI;
+        if (turn > 45.0)
+          fail("bed", key, fmt::format("the kink at point {} turns by {:.3g} deg; allowed: at most 45 deg (the dummy "
+                                       "layers follow the bed)", k + 1, turn));
+      }
+      const double a = c.position, b = c.position + c.width;
+      if (a < s + len && b > s && (a < s - 1e-9 || b > s + len + 1e-9))
+        fail("column", "position", fmt::format("the column's base [{:.4g}, {:.4g}] m along the bed crosses the kink at "
+                                               "{:.4g} m; allowed: a base on one straight segment of bed.{}", a, b,
+                                               a < s ? s : s + len, key));
+      s += len;
+    }
+  }
+
   // The choices as enums, once: hot code never compares strings.
   static void parse_choices(Case& c) {
     auto condition = [](const std::string& v) {
@@ -529,7 +690,18 @@ class Loader {
     for (const auto& s : schema()) {
       if (!c.resolved.contains(s.section)) c.resolved.insert(s.section, toml::table{});
       toml::table& t = *c.resolved[s.section].as_table();
-      std::visit([&](auto member) { t.insert_or_assign(s.key, c.*member); }, s.field);
+      std::visit(
+          [&](auto member) {
+            using T = std::remove_reference_t<decltype(c.*member)>;
+            if constexpr (std::is_same_v<T, Points>) {
+              toml::array a;
+              for (const auto& q : c.*member) a.push_back(toml::array{q[0], q[1]});
+              t.insert_or_assign(s.key, std::move(a));
+            } else {
+              t.insert_or_assign(s.key, c.*member);
+            }
+          },
+          s.field);
     }
   }
 

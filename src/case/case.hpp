@@ -1,6 +1,7 @@
 #pragma once
 // A case: the physics and numerics of one run, loaded from TOML, validated against the schema in
 // case/schema.cpp (every key: type, unit, default, allowed range), with `--set` overrides.
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,10 +34,16 @@ struct Case {
   double width, height, k0;
   std::string shape;     // "box" | "cylinder" (3D)
   double depth, radius;  // 3D: the box's extent across the channel; the cylinder's radius
+  double position;       // arc length along the bed of the column's upslope face
   // [bed]
   double inclination, length, bed_friction_angle, wall_height;
   std::string condition;  // "no-slip" | "free-slip" | "friction"
-  bool front_wall;
+  bool front_wall, back_wall;
+  // A terrain profile: the bed through these world points (x, y) [m] (empty: a straight bed of
+  // bed.length at bed.inclination), inline or from the CSV file bed.profile_file.
+  std::vector<std::array<double, 2>> profile;
+  std::string profile_file;
+  double runout_length;  // a horizontal run-out zone after a straight bed (a flume), 0: none
   double bed_width;             // 3D: the bed's extent across (z)
   bool side_walls;              // 3D: walls at z = 0 and z = bed_width
   std::string side_condition;   // their condition

@@ -1,19 +1,35 @@
 #pragma once
-// Geometry builders: particles of a case on a square (cubic) lattice in the bed-aligned frame
-// (x along the bed from the back wall, y normal to it, z across it in 3D), with the initial stress.
+// Geometry builders: particles of a case on a square (cubic) lattice laid on the bed (along it
+// from the back wall, normal to it, and across it in 3D), with the initial stress; positions in
+// the computational frame of the Bed (bed/bed.hpp).
 #include <cmath>
 #include <utility>
 
+#include "bed/bed.hpp"
 #include "case/case.hpp"
 #include "particles/particles.hpp"
 
 namespace gransph {
 
 struct Domain {
-  double xmin, xmax, ymin;  // material beyond these has left the domain (bed frame)
+  double smin, smax, nmin;  // material beyond these (arc length, height: Bed::local) has left the domain
   double zmin, zmax;        // 3D: across the bed (−∞, ∞ in 2D)
   int boundary_layers;      // dummy layers, enough to fill the kernel support
 };
+
+// The case's bed: a straight one of bed.length at bed.inclination (and a level run-out zone of
+// bed.runout_length after it), or the polyline through bed.profile.
+inline Bed bed_of(const Case& c) {
+  std::vector<Bed::P> world;
+  if (!c.profile.empty()) {
+    for (const auto& q : c.profile) world.emplace_back(q[0], q[1]);
+    return Bed(world);
+  }
+  if (!(c.runout_length > 0.0)) return Bed::straight(c.inclination, c.length);
+  const double th = c.inclination * M_PI / 180.0;
+  const Bed::P foot(c.length * std::cos(th), -c.length * std::sin(th));
+  return Bed({Bed::P(0.0, 0.0), foot, foot + Bed::P(c.runout_length, 0.0)});
+}
 
 // Collapse: a column [0, width] × [0, height] (× [z₀, z₀ + depth] in 3D, in the middle of the
 // bed's width; or a cylinder of column.radius in the middle of the bed, without walls) at rest
@@ -22,9 +38,9 @@ struct Domain {
 // Simple shear: a block [0, width] × [0, height] (× [0, depth]) with confining stress, framed by
 // dummy layers.
 template <int Dim>
-Particles<Dim> build_particles(const Case& c, Domain& domain);
+Particles<Dim> build_particles(const Case& c, const Bed& bed, Domain& domain);
 
-// A cylinder's axis (x, z) in the bed frame: the middle of the bed.
+// A cylinder's axis (s, z) on the bed: the middle of it.
 inline std::pair<double, double> cylinder_axis(const Case& c) {
   const double dx = c.particle_spacing;
   return {0.5 * std::lround(c.length / dx) * dx, 0.5 * std::lround(c.bed_width / dx) * dx};

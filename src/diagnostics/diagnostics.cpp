@@ -16,18 +16,19 @@ namespace {
 struct BulkExtent {
   double begin, end;
 };
-// The coordinate the front is measured in: x along the bed, or the distance from the axis.
+// The coordinate the front is measured in: the arc length along the bed, or the distance from the axis.
 template <int Dim>
-double front_coordinate(const Vec<Dim>& x, const FrontGeometry& g) {
+double front_coordinate(const Bed& bed, const Vec<Dim>& x, const FrontGeometry& g) {
+  const double s = bed.local(x.x(), x.y()).s;
   if constexpr (Dim == 3)
-    if (g.radial) return std::hypot(x.x() - g.x_axis, x.z() - g.z_axis);
-  return x.x();
+    if (g.radial) return std::hypot(s - g.x_axis, x.z() - g.z_axis);
+  return s;
 }
 
 template <int Dim>
-BulkExtent bulk_extent(const Particles<Dim>& p, double gap, const FrontGeometry& g = {}) {
+BulkExtent bulk_extent(const Particles<Dim>& p, const Bed& bed, double gap, const FrontGeometry& g = {}) {
   std::vector<double> xs(p.n_material);
-  for (std::size_t a = 0; a < p.n_material; ++a) xs[a] = front_coordinate<Dim>(p.x[a], g);
+  for (std::size_t a = 0; a < p.n_material; ++a) xs[a] = front_coordinate<Dim>(bed, p.x[a], g);
   std::sort(xs.begin(), xs.end());
   if (xs.empty()) return {0.0, 0.0};
   std::size_t best_count = 0, run_start = 0;
@@ -51,19 +52,28 @@ bool is_stress_free(const StressFreeTest& t, const Tensor3& sigma) {
 }
 
 template <int Dim>
-double front_position(const Particles<Dim>& p, double dx, double gap, const FrontGeometry& g) {
-  return bulk_extent(p, gap, g).end + 0.5 * dx;
+double front_position(const Particles<Dim>& p, const Bed& bed, double dx, double gap, const FrontGeometry& g) {
+  return bulk_extent(p, bed, gap, g).end + 0.5 * dx;
 }
 
 template <int Dim>
-FrameDiagnostics measure(const Particles<Dim>& p, double time, double dx, double gap, double initial_front,
-                         const StressFreeTest& stress_free, const FrontGeometry& g) {
+FrameDiagnostics measure(const Particles<Dim>& p, const Bed& bed, double time, double dx, double gap,
+                         double initial_front, const StressFreeTest& stress_free, const FrontGeometry& g) {
   FrameDiagnostics d;
   d.time = time;
-  const BulkExtent bulk = bulk_extent(p, gap, g);
+  const BulkExtent bulk = bulk_extent(p, bed, gap, g);
   const double end = bulk.end;
   d.front_position = end + 0.5 * dx;
   d.runout = d.front_position - initial_front;
+  if (g.radial) {
+    d.horizontal_travel = d.runout, d.travel_angle = d.runout > 0.0 ? 0.0 : NAN;
+  } else {
+    // World points of the fronts on the bed (rotations keep the origin's offset out of differences).
+    const Eigen::Matrix2d R = bed.to_world().topLeftCorner<2, 2>();
+    const Bed::P a = R * bed.place(initial_front, 0.0), b = R * bed.place(d.front_position, 0.0);
+    d.horizontal_travel = b.x() - a.x();
+    if (d.horizontal_travel > 0.0) d.travel_angle = std::atan2(a.y() - b.y(), d.horizontal_travel) * 180.0 / M_PI;
+  }
   double ke = 0.0, vmax2 = 0.0, bulk_vmax2 = 0.0, hmax = 0.0;
   const double flowing2 = stress_free.flowing_speed * stress_free.flowing_speed;
   std::size_t flowing = 0, flowing_stress_free = 0;
@@ -73,9 +83,9 @@ FrameDiagnostics measure(const Particles<Dim>& p, double time, double dx, double
     if (v2 > flowing2) ++flowing, flowing_stress_free += is_stress_free(stress_free, p.sigma[a]) ? 1 : 0;
     ke += 0.5 * p.mass[a] * v2;
     vmax2 = std::max(vmax2, v2);
-    const double xf = front_coordinate<Dim>(p.x[a], g);
+    const double xf = front_coordinate<Dim>(bed, p.x[a], g);
     if (xf >= bulk.begin && xf <= end) bulk_vmax2 = std::max(bulk_vmax2, v2);
-    if (xf <= end) hmax = std::max(hmax, p.x[a].y() + 0.5 * dx);
+    if (xf <= end) hmax = std::max(hmax, bed.local(p.x[a].x(), p.x[a].y()).n + 0.5 * dx);
   }
   d.kinetic_energy = ke;
   d.max_speed = std::sqrt(vmax2);
@@ -86,8 +96,9 @@ FrameDiagnostics measure(const Particles<Dim>& p, double time, double dx, double
 }
 
 template <int Dim>
-std::vector<ProfilePoint> deposit_profile(const Particles<Dim>& p, const Kernel& W, double dx, double gap) {
-  const double end = bulk_extent(p, gap).end, support = W.support();
+std::vector<ProfilePoint> deposit_profile(const Particles<Dim>& p, const Bed& bed, const Kernel& W, double dx,
+                                          double gap) {
+  const double end = bulk_extent(p, bed, gap).end, support = W.support();
   // The colour function's sources: the particles from the back wall to the front, and their
   // mirror images across the bed (y = 0) and the back wall (x = 0) within the kernel's support.
   // In 3D the contour is taken in the plane z = z_c, the material's mean z (the channel's or the
@@ -103,7 +114,8 @@ std::vector<ProfilePoint> deposit_profile(const Particles<Dim>& p, const Kernel&
   std::vector<Source> src;
   double y_top = 0.0;
   for (std::size_t a = 0; a < p.n_material; ++a) {
-    const double x = p.x[a].x(), y = p.x[a].y(), V = p.mass[a] / p.rho[a];
+    const BedPoint b = bed.local(p.x[a].x(), p.x[a].y());
+    const double x = b.s, y = b.n, V = p.mass[a] / p.rho[a];
     const double dz = Dim == 3 ? p.x[a][Dim - 1] - z_c : 0.0;
     if (x > end || x < 0.0 || std::abs(dz) >= support) continue;
     y_top = std::max(y_top, y);
@@ -162,10 +174,11 @@ ShearDiagnostics measure_shear(const Particles<Dim>& p, double shear_strain) {
 }
 
 #define GRANSPH_DIAGNOSTICS(D)                                                                              \
-  template double front_position(const Particles<D>&, double, double, const FrontGeometry&);               \
-  template FrameDiagnostics measure(const Particles<D>&, double, double, double, double, const StressFreeTest&,  \
-                                    const FrontGeometry&);                                                    \
-  template std::vector<ProfilePoint> deposit_profile(const Particles<D>&, const Kernel&, double, double);   \
+  template double front_position(const Particles<D>&, const Bed&, double, double, const FrontGeometry&);  \
+  template FrameDiagnostics measure(const Particles<D>&, const Bed&, double, double, double, double,           \
+                                    const StressFreeTest&, const FrontGeometry&);                             \
+  template std::vector<ProfilePoint> deposit_profile(const Particles<D>&, const Bed&, const Kernel&, double,  \
+                                                     double);                                                 \
   template ShearDiagnostics measure_shear(const Particles<D>&, double);
 GRANSPH_DIAGNOSTICS(2)
 GRANSPH_DIAGNOSTICS(3)

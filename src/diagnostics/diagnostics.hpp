@@ -1,10 +1,11 @@
 #pragma once
-// What users compare with experiments, measured in the bed-aligned frame: front position along
-// the bed from the back wall, runout, heights normal to the bed, deposit profile; and the block
-// averages of the simple-shear test.
+// What users compare with experiments, measured relative to the bed (Bed::local): front position
+// along the bed from the back wall (arc length), runout, heights normal to the bed, deposit
+// profile; and the block averages of the simple-shear test.
 #include <cmath>
 #include <vector>
 
+#include "bed/bed.hpp"
 #include "material/drucker_prager.hpp"
 #include "particles/particles.hpp"
 #include "sph/kernel.hpp"
@@ -21,6 +22,10 @@ struct FrameDiagnostics {
   // Among the flowing material particles, the fraction that the tension cut-off has left without
   // stress (StressFreeTest); NaN when no particle flows (at t = 0, at rest).
   double stress_free_fraction = NAN;
+  // The front's travel in the world since t = 0, its points on the bed: horizontal, and the travel
+  // angle atan(drop / horizontal travel) [deg] (the Fahrböschung of landslide practice; NaN
+  // before it has moved). Radial fronts travel on a level bed: the runout, and 0.
+  double horizontal_travel = 0, travel_angle = NAN;
 };
 
 // Which particles count as flowing, and which of them as stress-free: the tension cut-off
@@ -37,8 +42,8 @@ struct StressFreeTest {
 StressFreeTest stress_free_test(const DruckerPrager& m, double flowing_speed);
 bool is_stress_free(const StressFreeTest& t, const Tensor3& sigma);
 
-// Where the front is measured from: along the bed from the back wall (x), or, for a cylindrical
-// column in 3D, radially from its axis (x_axis, z_axis), over the whole bed.
+// Where the front is measured from: along the bed from the back wall (arc length s), or, for a
+// cylindrical column in 3D, radially from its axis (s = x_axis, z = z_axis), over the whole bed.
 struct FrontGeometry {
   bool radial = false;
   double x_axis = 0, z_axis = 0;
@@ -49,15 +54,15 @@ struct FrontGeometry {
 // the bulk). Returned as the particle's outer edge, x + Δx/2. In 3D the farthest over the width;
 // radial (a cylinder): the bulk's largest distance from the axis, + Δx/2 (runout = R∞ − R₀).
 template <int Dim>
-double front_position(const Particles<Dim>& p, double dx, double gap, const FrontGeometry& g = {});
+double front_position(const Particles<Dim>& p, const Bed& bed, double dx, double gap, const FrontGeometry& g = {});
 
 // `initial_front` is the front at t = 0; kinetic energy per unit thickness in 2D (J/m), in J in 3D.
 template <int Dim>
-FrameDiagnostics measure(const Particles<Dim>& p, double time, double dx, double gap, double initial_front,
+FrameDiagnostics measure(const Particles<Dim>& p, const Bed& bed, double time, double dx, double gap, double initial_front,
                          const StressFreeTest& stress_free, const FrontGeometry& g = {});
 
 struct ProfilePoint {
-  double x, height;
+  double x, height;  // arc length along the bed, height normal to it
 };
 // The free surface normal to the bed, every Δx/2 along it from the back wall (x = 0) to 2h past
 // the bulk's front: the contour c = ½ of the colour function c(x, y) = Σ_b V_b W(|x − x_b|, h)
@@ -69,8 +74,10 @@ struct ProfilePoint {
 // so the contour does not bend down along them (the top of a layer one particle thick stands at
 // its thickness Δx). In 3D: in the material's mid-plane z = mean z. The highest particle per Δx bin, used before, zig-zagged by Δx at thin
 // fronts, where columns hold one particle or none.
+// (Computed in the bed's coordinates (s, n): on a straight bed its own frame.)
 template <int Dim>
-std::vector<ProfilePoint> deposit_profile(const Particles<Dim>& p, const Kernel& W, double dx, double gap);
+std::vector<ProfilePoint> deposit_profile(const Particles<Dim>& p, const Bed& bed, const Kernel& W, double dx,
+                                          double gap);
 
 struct ShearDiagnostics {
   double shear_strain, shear_stress, sigma_xx, sigma_yy, sigma_zz, I1, sqrt_J2, plastic_strain;

@@ -174,7 +174,7 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint<Dim>& 
   w.pod<std::int32_t>(Dim);
   w.pod<std::uint64_t>(p.size());
   w.pod<std::uint64_t>(p.n_material);
-  Particles<Dim>::for_each_field(p, [&](const char*, const auto& v, FieldRange) { w.vec(v); });
+  Particles<Dim>::for_each_field(p, [&](const auto& v, const Field&) { w.vec(v); });
 
   const std::string& payload = w.bytes();
   std::string out(magic, sizeof magic);
@@ -244,8 +244,8 @@ Checkpoint<Dim> read_checkpoint(const std::filesystem::path& file, std::uint64_t
   const auto nm = r.pod<std::uint64_t>();
   if (nm > n || n > length) throw CheckpointError(name, "damaged: particle counts");
   p.n_material = nm;
-  Particles<Dim>::for_each_field(p, [&](const char* field, auto& v, FieldRange range) {
-    r.vec(v, range == FieldRange::all ? n : nm, field);
+  Particles<Dim>::for_each_field(p, [&](auto& v, const Field& f) {
+    r.vec(v, f.range == FieldRange::all ? n : nm, f.name);
   });
   if (!r.at_end()) throw CheckpointError(name, "damaged: trailing bytes after the payload");
   if (ck.frames < 0 || ck.next_frame < 0 || static_cast<std::uint64_t>(ck.frames) != n_frames)

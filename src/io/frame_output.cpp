@@ -31,11 +31,11 @@ FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Particle
       name_(c.name),
       dx_(c.particle_spacing),
       gap_(W.support()),
-      inclination_(c.inclination),
+      bed_(bed_of(c)),
       shear_rate_(c.shear_rate),
       simple_shear_(c.setup_kind == Setup::simple_shear),
       front_geometry_(front_geometry_of(c, Dim)),
-      initial_front_(front_position(initial, dx_, gap_, front_geometry_)),
+      initial_front_(front_position(initial, bed_, dx_, gap_, front_geometry_)),
       // Flowing: faster than twice the speed the case calls rest, so that particles jittering
       // about rest do not count and the flowing set empties as the run comes to rest.
       stress_free_(stress_free_test(material, 2.0 * c.rest_speed)),
@@ -60,13 +60,14 @@ template <int Dim>
 FrameDiagnostics FrameOutput<Dim>::write(const Particles<Dim>& p, double time) {
   const double t0 = omp_get_wtime();
   const std::string file = fmt::format("frames/{}_{:06d}.vtu", name_, frames_);
-  write_vtu(dir_ / file, p, {time, dx_, inclination_});
+  write_vtu(dir_ / file, p, {time, dx_, bed_});
   pvd_.add(time, file);
-  const FrameDiagnostics d = measure(p, time, dx_, gap_, initial_front_, stress_free_, front_geometry_);
+  const FrameDiagnostics d = measure(p, bed_, time, dx_, gap_, initial_front_, stress_free_, front_geometry_);
   // stress_free_fraction: an empty cell when nothing flows (undefined, not 0)
   const std::string sf = std::isnan(d.stress_free_fraction) ? "" : fmt::format("{:.6g}", d.stress_free_fraction);
-  diagnostics_csv_ += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", d.time, d.front_position, d.runout,
-                              d.max_speed, d.kinetic_energy, d.max_height, sf);
+  const std::string angle = std::isnan(d.travel_angle) ? "" : fmt::format("{:.6g}", d.travel_angle);
+  diagnostics_csv_ += fmt::format("{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{},{:.9g},{}\n", d.time, d.front_position,
+                                  d.runout, d.max_speed, d.kinetic_energy, d.max_height, sf, d.horizontal_travel, angle);
   write_file_atomically(dir_ / "diagnostics.csv", diagnostics_csv_);
   if (simple_shear_) {
     const ShearDiagnostics s = measure_shear(p, shear_rate_ * time);
@@ -83,7 +84,7 @@ template <int Dim>
 void FrameOutput<Dim>::write_deposit_profile(const Particles<Dim>& p, const Kernel& W) const {
   if (simple_shear_) return;
   std::string profile = "x,height\n";
-  for (const auto& q : deposit_profile(p, W, dx_, gap_)) profile += fmt::format("{:.9g},{:.9g}\n", q.x, q.height);
+  for (const auto& q : deposit_profile(p, bed_, W, dx_, gap_)) profile += fmt::format("{:.9g},{:.9g}\n", q.x, q.height);
   write_file_atomically(dir_ / "deposit_profile.csv", profile);
 }
 

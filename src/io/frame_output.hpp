@@ -14,7 +14,7 @@
 namespace gransph {
 
 inline constexpr std::string_view diagnostics_header =
-    "time,front_position,runout,max_speed,kinetic_energy,max_height,stress_free_fraction\n";
+    "time,front_position,runout,max_speed,kinetic_energy,max_height,stress_free_fraction,horizontal_travel,travel_angle\n";
 inline constexpr std::string_view shear_header =
     "time,shear_strain,shear_stress,sigma_xx,sigma_yy,sigma_zz,I1,sqrt_J2,plastic_strain\n";
 
@@ -43,7 +43,9 @@ class FrameOutput {
  private:
   std::filesystem::path dir_;
   std::string name_;
-  double dx_, gap_, inclination_, shear_rate_;
+  double dx_, gap_;
+  Bed bed_;
+  double shear_rate_;
   bool simple_shear_;
   FrontGeometry front_geometry_;
   double initial_front_;

@@ -14,17 +14,22 @@ namespace gransph {
 std::string git_revision() { return GRANSPH_GIT_REVISION; }
 
 namespace {
-nlohmann::json to_json(const toml::table& t) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [k, v] : t) {
-    const std::string key(k.str());
-    if (auto* sub = v.as_table()) j[key] = to_json(*sub);
-    else if (v.is_floating_point()) j[key] = v.as_floating_point()->get();
-    else if (v.is_integer()) j[key] = v.as_integer()->get();
-    else if (v.is_boolean()) j[key] = v.as_boolean()->get();
-    else if (v.is_string()) j[key] = v.as_string()->get();
+nlohmann::json to_json(const toml::node& v) {
+  if (auto* t = v.as_table()) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [k, sub] : *t) j[std::string(k.str())] = to_json(sub);
+    return j;
   }
-  return j;
+  if (auto* a = v.as_array()) {  // bed.profile: [[x, y], ...]
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& sub : *a) j.push_back(to_json(sub));
+    return j;
+  }
+  if (v.is_floating_point()) return v.as_floating_point()->get();
+  if (v.is_integer()) return v.as_integer()->get();
+  if (v.is_boolean()) return v.as_boolean()->get();
+  if (v.is_string()) return v.as_string()->get();
+  return nullptr;
 }
 }  // namespace
 

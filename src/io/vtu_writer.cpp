@@ -1,6 +1,7 @@
 #include "io/vtu_writer.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 #include <fmt/format.h>
 #include <vtkCallbackCommand.h>
@@ -41,55 +42,79 @@ vtkNew<vtkDoubleArray> double_array(const char* name, int components, vtkIdType 
 template <int Dim>
 void write_vtu(const std::filesystem::path& path, const Particles<Dim>& p, const FrameInfo& info) {
   const auto n = static_cast<vtkIdType>(p.size());
-  const double th = info.inclination_deg * M_PI / 180.0;
-  // Bed frame → world: the bed's x axis points down the slope, (cos θ, −sin θ); z across is z.
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  R(0, 0) = std::cos(th), R(0, 1) = std::sin(th);
-  R(1, 0) = -std::sin(th), R(1, 1) = std::cos(th);
+  // Computational frame → world (for a straight bed the bed's x axis points down the slope,
+  // (cos θ, −sin θ)); z across is z.
+  const Eigen::Matrix3d& R = info.bed.to_world();
+  const Bed::P& origin = info.bed.origin();
   const Mat<Dim> Rd = R.topLeftCorner<Dim, Dim>();
   // A vector of the dimension in the world frame, as three components (z = 0 in 2D).
   auto world = [&](const Vec<Dim>& v) {
     const Vec<Dim> w = Rd * v;
     return Eigen::Vector3d(w.x(), w.y(), Dim == 3 ? w[Dim - 1] : 0.0);
   };
+  vtkNew<vtkUnstructuredGrid> grid;
+  vtkPointData* point_data = grid->GetPointData();
 
+  // The registry's output fields, each as its type asks: scalars as they are, vectors and
+  // (symmetric) tensors in the world frame, ids as 64-bit integers.
+  Particles<Dim>::for_each_field(p, [&](const auto& v, const Field& f) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    if (!f.vtu) return;
+    const auto written = static_cast<vtkIdType>(p.count(f.vtu_range));
+    if constexpr (std::is_same_v<T, std::int64_t>) {
+      vtkNew<vtkTypeInt64Array> a;
+      a->SetName(f.vtu);
+      a->SetNumberOfTuples(n);
+      for (vtkIdType i = 0; i < n; ++i) a->SetValue(i, i < written ? v[i] : 0);
+      point_data->AddArray(a);
+    } else if constexpr (std::is_same_v<T, double>) {
+      auto a = double_array(f.vtu, 1, n);
+      for (vtkIdType i = 0; i < n; ++i) a->SetValue(i, i < written ? v[i] : 0.0);
+      point_data->AddArray(a);
+    } else if constexpr (std::is_same_v<T, Vec<Dim>>) {
+      auto a = double_array(f.vtu, 3, n);
+      for (vtkIdType i = 0; i < n; ++i) {
+        const Eigen::Vector3d w = i < written ? world(v[i]) : Eigen::Vector3d::Zero();
+        a->SetTuple3(i, w.x(), w.y(), w.z());
+      }
+      point_data->AddArray(a);
+    } else {
+      static_assert(std::is_same_v<T, Tensor3>, "a registry field the VTU writer cannot write");
+      auto a = double_array(f.vtu, 6, n);
+      for (vtkIdType i = 0; i < n; ++i) {
+        const Eigen::Matrix3d s = i < written ? Eigen::Matrix3d(R * v[i] * R.transpose()) : Eigen::Matrix3d::Zero();
+        const double st[6] = {s(0, 0), s(1, 1), s(2, 2), s(0, 1), s(1, 2), s(0, 2)};
+        a->SetTuple(i, st);
+      }
+      point_data->AddArray(a);
+    }
+  });
+
+  // Derived: the points, and what users colour by that no field holds as such.
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(n);
-  auto velocity = double_array("velocity", 3, n);
   auto speed = double_array("speed", 1, n);
-  auto plastic = double_array("plastic_strain", 1, n);
-  auto stress = double_array("stress", 6, n);
   auto pressure = double_array("pressure", 1, n);
-  auto density = double_array("density", 1, n);
-  auto eta = double_array("eta", 1, n);
   auto displacement = double_array("displacement", 3, n);
   vtkNew<vtkIntArray> kind;
   kind->SetName("kind");
   kind->SetNumberOfTuples(n);
-  vtkNew<vtkTypeInt64Array> id;
-  id->SetName("id");
-  id->SetNumberOfTuples(n);
-
   for (vtkIdType i = 0; i < n; ++i) {
     const bool mat = p.is_material(static_cast<std::size_t>(i));
     const Eigen::Vector3d x = world(p.x[i]);
-    points->SetPoint(i, x.x(), x.y(), x.z());
+    points->SetPoint(i, origin.x() + x.x(), origin.y() + x.y(), x.z());
     const Eigen::Vector3d u = mat ? world(p.u[i]) : Eigen::Vector3d::Zero();
-    velocity->SetTuple3(i, u.x(), u.y(), u.z());
     speed->SetValue(i, Dim == 3 ? u.norm() : u.template head<2>().norm());
-    plastic->SetValue(i, mat ? p.plastic_strain[i] : 0.0);
     const Eigen::Matrix3d s = R * p.sigma[i] * R.transpose();
-    const double st[6] = {s(0, 0), s(1, 1), s(2, 2), s(0, 1), s(1, 2), s(0, 2)};
-    stress->SetTuple(i, st);
     pressure->SetValue(i, -s.trace() / 3.0);
-    density->SetValue(i, p.rho[i]);
-    eta->SetValue(i, mat ? p.eta[i] : 0.0);
     const Eigen::Vector3d d = mat ? world(p.x[i] - p.x0[i]) : Eigen::Vector3d::Zero();
     displacement->SetTuple3(i, d.x(), d.y(), d.z());
     kind->SetValue(i, mat ? 0 : 1);
-    id->SetValue(i, p.id[i]);
   }
+  for (vtkDataArray* a : {static_cast<vtkDataArray*>(speed), static_cast<vtkDataArray*>(pressure),
+                          static_cast<vtkDataArray*>(displacement), static_cast<vtkDataArray*>(kind)})
+    point_data->AddArray(a);
 
   vtkNew<vtkIdTypeArray> offsets, connectivity;
   offsets->SetNumberOfTuples(n + 1);
@@ -99,15 +124,8 @@ void write_vtu(const std::filesystem::path& path, const Particles<Dim>& p, const
   vtkNew<vtkCellArray> cells;
   cells->SetData(offsets, connectivity);
 
-  vtkNew<vtkUnstructuredGrid> grid;
   grid->SetPoints(points);
   grid->SetCells(VTK_VERTEX, cells);
-  for (vtkDataArray* a : {static_cast<vtkDataArray*>(velocity), static_cast<vtkDataArray*>(speed),
-                          static_cast<vtkDataArray*>(plastic), static_cast<vtkDataArray*>(stress),
-                          static_cast<vtkDataArray*>(pressure), static_cast<vtkDataArray*>(density),
-                          static_cast<vtkDataArray*>(eta), static_cast<vtkDataArray*>(displacement),
-                          static_cast<vtkDataArray*>(kind), static_cast<vtkDataArray*>(id)})
-    grid->GetPointData()->AddArray(a);
   grid->GetPointData()->SetActiveScalars("plastic_strain");
   grid->GetPointData()->SetActiveVectors("velocity");
 
@@ -120,7 +138,7 @@ void write_vtu(const std::filesystem::path& path, const Particles<Dim>& p, const
   };
   field("TimeValue", info.time);
   field("particle_spacing", info.particle_spacing);
-  field("inclination", info.inclination_deg);
+  field("inclination", info.bed.frame_inclination());
   if (Dim == 3) field("dimension", 3.0);
 
   const auto tmp = temporary_name(path);

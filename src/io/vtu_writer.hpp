@@ -1,10 +1,13 @@
 #pragma once
 // One output frame as a VTK XML unstructured grid of vertices (binary appended, zlib), in the
 // world frame, through VTK's own writer; and the ParaView collection (.pvd) that lists the frames.
+// The point arrays are the registry's output fields (Particles::for_each_field), then the derived
+// speed, pressure, displacement and kind.
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "bed/bed.hpp"
 #include "particles/particles.hpp"
 
 namespace gransph {
@@ -12,7 +15,7 @@ namespace gransph {
 struct FrameInfo {
   double time;
   double particle_spacing;
-  double inclination_deg;  // the bed frame is rotated by −θ into the world frame
+  const Bed& bed;  // its to_world() takes the computational frame into the world frame
 };
 
 // 3D frames carry the field `dimension` = 3 (2D frames, as before, none).

@@ -33,7 +33,7 @@ void Particles<Dim>::add(const V& pos, double m, double density, const Tensor3& 
 template <int Dim>
 bool Particles<Dim>::consistent() const {
   bool ok = n_material <= size();
-  for_each_field(*this, [&](const char*, const auto& v, FieldRange r) { ok = ok && v.size() == count(r); });
+  for_each_field(*this, [&](const auto& v, const Field& f) { ok = ok && v.size() == count(f.range); });
   return ok;
 }
 
@@ -58,7 +58,7 @@ void Particles<Dim>::reorder(const std::vector<std::uint32_t>& order, std::vecto
     if ((k < n_material) != (order[k] < n_material))
       throw Error("internal: reorder would mix material and boundary particles");
   // The permutation maps the material range onto itself: its first n_material entries.
-  for_each_field(*this, [&](const char*, auto& v, FieldRange r) { permute(v, order.data(), count(r), scratch); });
+  for_each_field(*this, [&](auto& v, const Field& f) { permute(v, order.data(), count(f.range), scratch); });
 }
 
 template struct Particles<2>;

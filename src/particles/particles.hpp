@@ -1,11 +1,12 @@
 #pragma once
 // Structure-of-arrays particle storage. Material particles occupy [0, n_material), boundary
-// (dummy) particles [n_material, size()). Positions and vectors are in the bed-aligned frame.
+// (dummy) particles [n_material, size()). Positions and vectors are in the computational frame
+// (the Bed's: for a straight bed, the bed-aligned frame).
 //
 // The field registry: every per-particle array is declared once, in `for_each_field`, with its
-// name and whether every particle or only the material ones have it. Reordering, checkpoints and
-// the restore-shape check all walk that list, so a new field is one line there (and its
-// initial value in `add`).
+// name, whether every particle or only the material ones have it, and the name of its array in
+// the output frames. Reordering, checkpoints, the restore-shape check and the VTU writer all walk
+// that list, so a new field is one line there (and its initial value in `add`).
 #include <cstdint>
 #include <vector>
 
@@ -14,6 +15,16 @@
 namespace gransph {
 
 enum class FieldRange { all, material };
+
+// A field's declaration: its checkpoint name and range; the name of its point array in the VTU
+// frames (nullptr: not written), written for the particles of `vtu_range` and 0 for the others.
+// Vectors and tensors are written in the world frame (3 and 6 components).
+struct Field {
+  const char* name;
+  FieldRange range;
+  const char* vtu = nullptr;
+  FieldRange vtu_range = FieldRange::all;
+};
 
 template <int Dim>
 struct Particles {
@@ -32,14 +43,17 @@ struct Particles {
   std::vector<double> plastic_strain;  // accumulated equivalent plastic strain ε̄_p
   std::vector<double> eta;             // diffusion coefficient used in the last step [Pa s]
 
-  // The registry: f(name, array, range) for every field, in checkpoint order.
+  // The registry: f(array, Field) for every field, in checkpoint order. (Positions are the VTU's
+  // points; displacement, speed, pressure and kind are derived there.)
   template <class Self, class F>
   static void for_each_field(Self& p, F&& f) {
-    f("x", p.x, FieldRange::all), f("u", p.u, FieldRange::all), f("mass", p.mass, FieldRange::all);
-    f("rho", p.rho, FieldRange::all), f("sigma", p.sigma, FieldRange::all), f("id", p.id, FieldRange::all);
-    f("normal", p.normal, FieldRange::all);
-    f("x0", p.x0, FieldRange::material), f("a", p.a, FieldRange::material);
-    f("plastic_strain", p.plastic_strain, FieldRange::material), f("eta", p.eta, FieldRange::material);
+    constexpr FieldRange all = FieldRange::all, material = FieldRange::material;
+    f(p.x, Field{"x", all}), f(p.u, Field{"u", all, "velocity", material}), f(p.mass, Field{"mass", all});
+    f(p.rho, Field{"rho", all, "density"}), f(p.sigma, Field{"sigma", all, "stress"});
+    f(p.id, Field{"id", all, "id"}), f(p.normal, Field{"normal", all});
+    f(p.x0, Field{"x0", material}), f(p.a, Field{"a", material});
+    f(p.plastic_strain, Field{"plastic_strain", material, "plastic_strain", material});
+    f(p.eta, Field{"eta", material, "eta", material});
   }
 
   std::size_t size() const { return x.size(); }

@@ -28,7 +28,8 @@ Solver<Dim>::Solver(const Case& c)
       material_(material_from_case(c)),
       diffusion_{c.diffusion_model, c.eta_min, c.eta_max, Dim},
       kernel_(c.kernel_type, c.smoothing_length(), Dim),
-      p_(build_particles<Dim>(c, domain_)),
+      bed_(bed_of(c)),
+      p_(build_particles<Dim>(c, bed_, domain_)),
       driver_(c.setup_kind == Setup::simple_shear ? &Solver::step_prescribed_shear : &Solver::step_collapse),
       condition_(c.bed_condition),
       side_condition_(c.side_wall_condition),
@@ -41,7 +42,7 @@ Solver<Dim>::Solver(const Case& c)
       corrected_gradient_(c.corrected_gradient),
       summation_density_(c.summation_density) {
   const bool shear = c.setup_kind == Setup::simple_shear;
-  if (!shear) gravity_[0] = c.gravity * std::sin(c.inclination * deg), gravity_[1] = -c.gravity * std::cos(c.inclination * deg);
+  if (!shear) gravity_ = bed_.template gravity<Dim>(c.gravity);
   drho_dt_.assign(p_.n_material, 0.0);
   nbr_.set_skin(neighbour_skin_ratio * kernel_.support());
   // Cell order from the start: boundary particles never move, so they stay sorted.
@@ -413,39 +414,50 @@ void Solver<Dim>::accelerations() {
 
 template <int Dim>
 void Solver<Dim>::check_domain() const {
+  // Where the material is, relative to the bed (Bed::local): along it (s), above it (n), across.
   const std::size_t n = p_.n_material;
   std::size_t bad = n;
   const Domain& d = domain_;
 #pragma omp parallel for reduction(min : bad)
   for (std::size_t a = 0; a < n; ++a) {
     const V& x = p_.x[a];
-    bool out = !x.allFinite() || !p_.u[a].allFinite() || x.x() < d.xmin || x.x() > d.xmax || x.y() < d.ymin;
+    bool out = !x.allFinite() || !p_.u[a].allFinite();
+    if (!out) {
+      const BedPoint b = bed_.local(x.x(), x.y());
+      out = b.s < d.smin || b.s > d.smax || b.n < d.nmin;
+    }
     if constexpr (Dim == 3) out = out || x.z() < d.zmin || x.z() > d.zmax;
     if (out) bad = std::min(bad, a);
   }
   if (bad == n) return;
   const V& x = p_.x[bad];
   std::string what, cause;
-  if (!x.allFinite() || !p_.u[bad].allFinite()) {
+  const bool finite = x.allFinite() && p_.u[bad].allFinite();
+  const BedPoint b = finite ? bed_.local(x.x(), x.y()) : BedPoint{0.0, 0.0};
+  if (!finite) {
     what = "a non-finite position or velocity";
     cause = "the run became unstable: a time step too large (lower numerics.cfl) or a spacing too coarse";
-  } else if (x.x() > d.xmax) {
-    what = fmt::format("passed the end of the bed (x = {:.4g} m along the bed > {:.4g} m)", x.x(), d.xmax);
+  } else if (b.s > d.smax) {
+    what = fmt::format("passed the end of the bed ({:.4g} m along the bed > {:.4g} m)", b.s, d.smax);
     cause = "the bed is too short for this runout: lengthen bed.length";
   } else if (Dim == 3 && (x[Dim - 1] < d.zmin || x[Dim - 1] > d.zmax)) {
     what = fmt::format("left the bed across its edge (z = {:.4g} m, outside [{:.4g}, {:.4g}] m)", x[Dim - 1], d.zmin,
                        d.zmax);
     cause = case_data_.side_walls ? "a side wall that did not hold it (time step too large)"
                                   : "the bed is too narrow for this spreading: widen bed.width (or set bed.side_walls)";
-  } else if (x.x() < d.xmin && case_data_.column_shape == ColumnShape::cylinder) {
-    what = fmt::format("passed the upslope end of the bed (x = {:.4g} m < {:.4g} m)", x.x(), d.xmin);
+  } else if (b.s < d.smin && case_data_.column_shape == ColumnShape::cylinder) {
+    what = fmt::format("passed the upslope end of the bed ({:.4g} m along the bed < {:.4g} m)", b.s, d.smin);
     cause = "the bed is too short for this spreading (the cylinder stands in its middle): lengthen bed.length";
-  } else if (x.x() < d.xmin && x.y() >= 0.0) {
-    what = fmt::format("left the domain behind the back wall, over or through it (x = {:.4g} m, y = {:.4g} m in the "
-                       "bed frame)", x.x(), x.y());
+  } else if (b.s < d.smin && !case_data_.back_wall) {
+    what = fmt::format("passed the upslope end of the bed ({:.4g} m along the bed < {:.4g} m)", b.s, d.smin);
+    cause = "the bed begins too close behind the column and has no back wall: move column.position down the bed, "
+            "or set bed.back_wall = true";
+  } else if (b.s < d.smin && b.n >= 0.0) {
+    what = fmt::format("left the domain behind the back wall, over or through it ({:.4g} m along the bed, {:.4g} m "
+                       "above it)", b.s, b.n);
     cause = "material thrown over the wall (raise bed.wall_height) or a wall that did not hold it (time step too large)";
   } else {
-    what = fmt::format("gone through the bed or wall (x = {:.4g} m, y = {:.4g} m in the bed frame)", x.x(), x.y());
+    what = fmt::format("gone through the bed or wall ({:.4g} m along the bed, {:.4g} m above it)", b.s, b.n);
     cause = "the boundary did not hold it: a time step too large or too few dummy layers";
   }
   throw SimulationError(fmt::format("at t = {:.6g} s (step {}): particle {} has {}; likely cause: {}", time_,

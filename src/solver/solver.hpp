@@ -3,7 +3,8 @@
 // public member that can be called (and tested) on its own:
 //   kick–drift → neighbours → wall velocity → stress → wall stress → momentum → kick.
 // Prescribed-motion cases (simple shear) have their own driver: drift → neighbours → prescribed
-// velocity → stress. Works in the bed-aligned frame: gravity g(sin θ, −cos θ[, 0]).
+// velocity → stress. Works in the computational frame of the Bed (bed/bed.hpp): for a straight
+// bed the bed-aligned frame, gravity g(sin θ, −cos θ[, 0]).
 #include <array>
 #include <string>
 
@@ -60,6 +61,7 @@ class Solver {
   const Material& material() const { return material_; }
   const Kernel& kernel() const { return kernel_; }
   const Domain& domain() const { return domain_; }
+  const Bed& bed() const { return bed_; }
   double time() const { return time_; }
   long steps() const { return steps_; }
   double p_wave_speed() const { return c_p_; }
@@ -93,6 +95,7 @@ class Solver {
   Material material_;
   DiffusionParameters diffusion_;
   Kernel kernel_;
+  Bed bed_;
   Domain domain_;
   Particles<Dim> p_;
   NeighbourList<Dim> nbr_;

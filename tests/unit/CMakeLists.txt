@@ -3,6 +3,8 @@ add_executable(unit_tests
   test_neighbours.cpp
   test_drucker_prager.cpp
   test_case.cpp
+  test_bed.cpp
+  test_terrain.cpp
   test_diagnostics.cpp
   test_schedule.cpp
   test_reference.cpp

@@ -1,6 +1,7 @@
 // Case files: defaults, overrides, and bad input that names the file, the key and what is allowed.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -137,10 +138,11 @@ TEST_CASE("cases/README.md documents every key", "[case]") {
 }
 
 TEST_CASE("the shipped cases load", "[case]") {
-  for (const char* name : {"inclined_collapse", "column_collapse_bui2008", "simple_shear"}) {
+  for (const char* name : {"inclined_collapse", "column_collapse_bui2008", "simple_shear", "flume_slope_runout",
+                           "terrain/hillslope_landslide"}) {
     INFO(name);
     const Case c = load_case(std::string(GRANSPH_SOURCE_DIR) + "/cases/" + name + ".toml");
-    CHECK(c.name == name);
+    CHECK(c.name == std::filesystem::path(name).filename().string());
   }
 }
 

@@ -10,6 +10,9 @@
 using namespace gransph;
 
 namespace {
+// The sets below lie in the frame of a straight bed: along it x, above it y.
+const Bed flat = Bed::straight(0.0, 1.0);
+
 Particles<2> block(int nx, int ny, double dx, double x_offset = 0.0) {
   Particles<2> p;
   for (int j = 0; j < ny; ++j)
@@ -22,8 +25,8 @@ Particles<2> block(int nx, int ny, double dx, double x_offset = 0.0) {
 TEST_CASE("front, heights and profile of a block", "[diagnostics]") {
   const double dx = 0.01, gap = 0.024;
   Particles<2> p = block(20, 10, dx);  // 0.2 × 0.1
-  CHECK(front_position(p, dx, gap) == Approx(0.2));
-  const FrameDiagnostics d = measure(p, 0.5, dx, gap, 0.2, {});
+  CHECK(front_position(p, flat, dx, gap) == Approx(0.2));
+  const FrameDiagnostics d = measure(p, flat, 0.5, dx, gap, 0.2, {});
   CHECK(d.runout == Approx(0.0).margin(1e-15));
   CHECK(d.max_height == Approx(0.1));
   CHECK(d.kinetic_energy == 0.0);
@@ -34,19 +37,19 @@ TEST_CASE("particles that left the bulk do not count for the front", "[diagnosti
   Particles<2> p = block(20, 10, dx);
   p.add(Vec<2>(0.25, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);  // 5 cm ahead: detached
   p.add(Vec<2>(0.215, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material); // 2 cm ahead: still in
-  CHECK(front_position(p, dx, gap) == Approx(0.215 + 0.005));
+  CHECK(front_position(p, flat, dx, gap) == Approx(0.215 + 0.005));
   // A mass that slid away from the back wall, leaving a few particles there: the bulk is the
   // larger group.
   Particles<2> q = block(20, 5, dx, 0.5);
   q.add(Vec<2>(0.005, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);
-  CHECK(front_position(q, dx, gap) == Approx(0.7));
+  CHECK(front_position(q, flat, dx, gap) == Approx(0.7));
 }
 
 TEST_CASE("kinetic energy and speeds", "[diagnostics]") {
   Particles<2> p = block(2, 1, 0.01);
   p.mass = {2.0, 2.0};
   p.u[0] = Vec<2>(3.0, 4.0);
-  const FrameDiagnostics d = measure(p, 0.0, 0.01, 0.024, 0.02, {});
+  const FrameDiagnostics d = measure(p, flat, 0.0, 0.01, 0.024, 0.02, {});
   CHECK(d.kinetic_energy == Approx(0.5 * 2.0 * 25.0));
   CHECK(d.max_speed == Approx(5.0));
   CHECK(d.bulk_max_speed == Approx(5.0));
@@ -60,13 +63,13 @@ TEST_CASE("the at-rest speed is the largest speed of the bulk", "[diagnostics]")
   p.add(Vec<2>(0.005, 0.005), 1.0, 1.0, Tensor3::Zero(), Kind::material);  // left at the back wall
   p.u[p.n_material - 2] = Vec<2>(0.3, 0.0);
   p.u[p.n_material - 1] = Vec<2>(0.0, -0.2);
-  FrameDiagnostics d = measure(p, 0.0, dx, gap, 0.3, {});
+  FrameDiagnostics d = measure(p, flat, 0.0, dx, gap, 0.3, {});
   CHECK(d.max_speed == Approx(0.3));
   CHECK(d.bulk_max_speed == Approx(0.001));  // neither outlier counts
   // One particle of the bulk still moving keeps it from rest, wherever it is (here: its front).
   p.u[19] = Vec<2>(0.02, 0.0);
   REQUIRE(p.x[19].x() == Approx(0.295));
-  d = measure(p, 0.0, dx, gap, 0.3, {});
+  d = measure(p, flat, 0.0, dx, gap, 0.3, {});
   CHECK(d.bulk_max_speed == Approx(0.02));
 }
 
@@ -97,12 +100,12 @@ TEST_CASE("the stress-free fraction counts flowing particles the tension cut-off
     p.sigma[0] = p.sigma[1] = p.sigma[2] = cut;                  // 3 of them stress-free
     p.sigma[9] = cut;                                            // stress-free but at rest: not counted
     p.u[8] = Vec<2>(0.005, 0.0);                                    // below the flowing speed
-    const FrameDiagnostics d = measure(p, 0.0, dx, gap, 0.1, t);
+    const FrameDiagnostics d = measure(p, flat, 0.0, dx, gap, 0.1, t);
     CHECK(d.stress_free_fraction == Approx(3.0 / 8.0));
   }
   // Nothing flows: undefined, not zero.
   const DruckerPrager m = DruckerPrager::from_parameters(1e6, 0.3, 30.0, 0.0, 0.0);
-  CHECK(std::isnan(measure(block(4, 4, dx), 0.0, dx, gap, 0.04, stress_free_test(m, 0.01)).stress_free_fraction));
+  CHECK(std::isnan(measure(block(4, 4, dx), flat, 0.0, dx, gap, 0.04, stress_free_test(m, 0.01)).stress_free_fraction));
 }
 
 namespace {
@@ -125,7 +128,7 @@ TEST_CASE("the deposit profile of a rectangle is flat at its height", "[diagnost
     INFO(to_string(type));
     const Kernel W(type, 1.2 * dx, 2);
     const Particles<2> p = block(20, 10, dx);  // 0.2 × 0.1 against the back wall
-    const auto prof = deposit_profile(p, W, dx, gap);
+    const auto prof = deposit_profile(p, flat, W, dx, gap);
     REQUIRE(prof.size() > 40);
     CHECK(prof.front().x == 0.0);
     CHECK(prof[1].x == Approx(0.5 * dx));
@@ -138,7 +141,7 @@ TEST_CASE("the deposit profile of a rectangle is flat at its height", "[diagnost
       CHECK(q.height <= 0.1 + 0.25 * dx);
     }
     // A layer one particle thick on the bed has its top at Δx.
-    const auto thin = deposit_profile(block(20, 1, dx), W, dx, gap);
+    const auto thin = deposit_profile(block(20, 1, dx), flat, W, dx, gap);
     for (const auto& q : thin)
       if (q.x <= 0.2 - W.support()) CHECK(std::abs(q.height - dx) <= 0.25 * dx);
   }
@@ -154,7 +157,7 @@ TEST_CASE("the deposit profile of a triangle is a straight line", "[diagnostics]
     for (int i = 0; i < 20; ++i)
       for (int j = 0; j < 20 / run - i / run; ++j)
         p.add(Vec<2>((i + 0.5) * dx, (j + 0.5) * dx), dx * dx, 1.0, Tensor3::Zero(), Kind::material);
-    const auto prof = deposit_profile(p, W, dx, gap);
+    const auto prof = deposit_profile(p, flat, W, dx, gap);
     const auto [slope, icpt, worst] = line_fit(prof, 0.1 * L, 0.8 * L);
     CHECK(slope == Approx(-H / L).epsilon(0.05));
     CHECK(worst <= 0.25 * dx);  // straight: the steps are smoothed out
@@ -174,7 +177,7 @@ TEST_CASE("a cylinder's front is the bulk's largest distance from its axis", "[d
   p.add(Vec<3>(xa, 0.5 * dx, za + 3 * R), 1.0, 1.0, Tensor3::Zero(), Kind::material);
   FrontGeometry g;
   g.radial = true, g.x_axis = xa, g.z_axis = za;
-  CHECK(front_position(p, dx, 2.4 * dx, g) == Approx(R + 0.5 * dx));
+  CHECK(front_position(p, flat, dx, 2.4 * dx, g) == Approx(R + 0.5 * dx));
   // Along x (no axis) the same particles reach x_a + R.
-  CHECK(front_position(p, dx, 2.4 * dx) == Approx(xa + R + 0.5 * dx));
+  CHECK(front_position(p, flat, dx, 2.4 * dx) == Approx(xa + R + 0.5 * dx));
 }

@@ -170,9 +170,10 @@ TEST_CASE("plane strain: a 3D slab between free-slip side walls reproduces the 2
   run_to(s2, c2.end_time);
   run_to(s3, c3.end_time);
   const double dx = c2.particle_spacing, gap = s2.kernel().support();
-  const double f2 = front_position(s2.particles(), dx, gap), f3 = front_position(s3.particles(), dx, gap);
-  const auto p2 = deposit_profile(s2.particles(), s2.kernel(), dx, gap);
-  const auto p3 = deposit_profile(s3.particles(), s3.kernel(), dx, gap);
+  const double f2 = front_position(s2.particles(), s2.bed(), dx, gap);
+  const double f3 = front_position(s3.particles(), s3.bed(), dx, gap);
+  const auto p2 = deposit_profile(s2.particles(), s2.bed(), s2.kernel(), dx, gap);
+  const auto p3 = deposit_profile(s3.particles(), s3.bed(), s3.kernel(), dx, gap);
   double sum2 = 0.0;
   const std::size_t n = std::min(p2.size(), p3.size());
   for (std::size_t k = 0; k < n; ++k) sum2 += std::pow(p2[k].height - p3[k].height, 2);
