@@ -23,6 +23,9 @@ add_library(gransph_render STATIC
   src/pvd.cpp
   src/render.cpp
   src/scene.cpp
+  src/slip.cpp
+  src/slip_files.cpp
+  src/slip_run.cpp
   src/view3d.cpp
   src/vtk_messages.cpp)
 target_include_directories(gransph_render
@@ -31,7 +34,7 @@ target_include_directories(gransph_render
 # OSMesa first: its gl* symbols must be found before libGL's (RENDERING.md).
 target_link_libraries(gransph_render
   PUBLIC CLI11::CLI11
-  PRIVATE OSMesa::OSMesa ${VTK_LIBRARIES} fmt::fmt)
+  PRIVATE OSMesa::OSMesa ${VTK_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json gransph_reference)
 # The GLX shim in osmesa_context.cpp must be visible to the system GLEW, i.e. exported from the
 # executable's dynamic symbol table, whatever executable links this library.
 target_link_options(gransph_render INTERFACE

@@ -64,7 +64,10 @@ void write_vtu(const fs::path& path, const Particles& p, double time, std::optio
   density->Fill(1500.0);
   pd->AddArray(density);
   pd->AddArray(array("eta", 1, n));
-  pd->AddArray(array("displacement", 3, n));
+  auto displacement = array("displacement", 3, n);
+  if (!p.displacement.empty())
+    for (vtkIdType i = 0; i < n; ++i) displacement->SetTuple(i, p.displacement[static_cast<size_t>(i)].data());
+  pd->AddArray(displacement);
   pd->AddArray(kind);
   pd->AddArray(id);
 

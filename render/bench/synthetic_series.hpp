@@ -16,6 +16,7 @@ struct Particles {
   std::vector<double> plastic_strain, speed;
 
   std::optional<double> dimension;  // written as field data `dimension` if set (3D frames: 3)
+  std::vector<std::array<double, 3>> displacement;  // per particle if not empty; else zero
 
   void add(double px, double py, int k, double strain, double v) { add(px, py, 0.0, k, strain, v); }
   void add(double px, double py, double pz, int k, double strain, double v) {

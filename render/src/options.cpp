@@ -106,6 +106,10 @@ void add_options(CLI::App& cmd, Options& opts) {
          "3D runs: keep the material at AXIS <= VALUE [m] (AXIS x, y or z) and view the cut face square-on")
       ->type_name("AXIS=VALUE");
 
+  cmd.add_flag("--slip", opts.slip,
+               "2D runs: draw the slip surfaces (OUTDIR/<case>_slip.pvd, extracted first if absent) over the particles: "
+               "the plastic-strain iso-line in red, the dead zone's boundary in black");
+
   cmd.add_flag("--mp4", opts.mp4,
                "Also join each field's PNGs into OUTDIR/png/<case>_<field>.mp4 (needs ffmpeg on PATH)");
 }

@@ -82,8 +82,13 @@ fs::path find_pvd(const fs::path& out_dir) {
   std::error_code ec;
   if (!fs::is_directory(out_dir, ec)) fail(out_dir, "no such output folder");
   std::vector<fs::path> found;
+  // <case>_slip.pvd (the slip surfaces, `gransph slip`) lists polylines, not the run's frames.
+  auto is_slip = [](const fs::path& p) {
+    const std::string stem = p.stem().string();
+    return stem.size() > 5 && stem.compare(stem.size() - 5, 5, "_slip") == 0;
+  };
   for (const auto& e : fs::directory_iterator(out_dir, ec))
-    if (e.path().extension() == ".pvd") found.push_back(e.path());
+    if (e.path().extension() == ".pvd" && !is_slip(e.path())) found.push_back(e.path());
   if (found.empty()) fail(out_dir, "no .pvd file in this output folder (is it a run's output?)");
   if (found.size() > 1) fail(out_dir, "more than one .pvd file in this output folder");
   return found.front();

@@ -22,7 +22,8 @@ struct Pvd {
 // Throws std::runtime_error naming the file on a missing, unreadable or malformed pvd.
 Pvd read_pvd(const std::filesystem::path& path);
 
-// The single *.pvd in a run's output folder; throws if there is none or more than one.
+// The single *.pvd in a run's output folder (leaving out <case>_slip.pvd, the slip surfaces');
+// throws if there is none or more than one.
 std::filesystem::path find_pvd(const std::filesystem::path& out_dir);
 
 }  // namespace gransph::render

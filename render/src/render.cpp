@@ -7,8 +7,13 @@
 #include "png_file.hpp"
 #include "pvd.hpp"
 #include "scene.hpp"
+#include "slip_files.hpp"
 
+#include "gransph/render/slip.hpp"
+
+#include <vtkFieldData.h>
 #include <vtkImageData.h>
+#include <vtkPolyData.h>
 
 #include <fmt/format.h>
 
@@ -51,6 +56,34 @@ void validate(const Options& o) {
 
 // "clip_z0.05": names the folder and files of a --clip view.
 std::string clip_tag(const Clip& c) { return fmt::format("clip_{}{:g}", c.axis, c.value); }
+
+// --slip: the slip surfaces' VTPs, one per frame of `pvd` (extracted first when the folder has none).
+Pvd slip_series(const fs::path& out_dir, const Pvd& pvd, bool quiet) {
+  const fs::path file = out_dir / (pvd.case_name + "_slip.pvd");
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    SlipOptions so;
+    so.out_dir = out_dir.string();
+    so.quiet = quiet;
+    extract_slip_surfaces(so);
+  }
+  Pvd slip = read_pvd(file);
+  if (slip.frames.size() != pvd.frames.size())
+    throw std::runtime_error(fmt::format("{}: lists {} frames, {} lists {}: stale; run `gransph slip {}` again",
+                                         file.string(), slip.frames.size(), pvd.path.string(), pvd.frames.size(),
+                                         out_dir.string()));
+  return slip;
+}
+
+// The title's legend for the slip surfaces, from a VTP's field data.
+std::string slip_legend(vtkPolyData* lines) {
+  auto value = [&](const char* name) {
+    vtkDataArray* a = lines->GetFieldData()->GetArray(name);
+    return a && a->GetNumberOfTuples() > 0 ? a->GetComponent(0, 0) : NAN;
+  };
+  return fmt::format("     red: plastic strain {:g}, black: moved {:.3g} mm", value("slip_threshold"),
+                     1e3 * value("dead_zone_displacement"));
+}
 
 // Decimals for "t = ... s" that tell consecutive frames apart.
 int time_decimals(const std::vector<double>& times) {
@@ -131,6 +164,12 @@ int run(const Options& opts) {
     styles.push_back(s);
   }
 
+  if (opts.slip && three_d)
+    throw std::runtime_error(fmt::format("--slip: {} is a 3D run; slip surfaces are extracted from 2D runs only",
+                                         pvd.case_name));
+  std::optional<Pvd> slip;
+  if (opts.slip) slip = slip_series(out_dir, pvd, opts.quiet);
+
   if (opts.clip) {
     const Clip& c = *opts.clip;
     if (!three_d)
@@ -164,7 +203,7 @@ int run(const Options& opts) {
                   selected.size(), pvd.frames.size(), view_name, spacing ? "inferred" : "assumed", dx,
                   opts.width, opts.height, scene.gl_version()));
   // A --clip view's pictures go beside the default view's: png/<field>_clip_z0.05/.
-  const std::string suffix = opts.clip ? "_" + clip_tag(*opts.clip) : std::string();
+  const std::string suffix = opts.clip ? "_" + clip_tag(*opts.clip) : opts.slip ? std::string("_slip") : std::string();
   const std::string title_cut =
       opts.clip ? fmt::format("     cut at {} = {:g} m", opts.clip->axis, opts.clip->value) : std::string();
 
@@ -183,9 +222,15 @@ int run(const Options& opts) {
     const size_t i = selected[n];
     const FrameData frame = caching ? std::move(cache[n]) : read_frame(pvd.frames[i].file, opts.fields);
     scene.set_frame(frame);
+    std::string legend;
+    if (slip) {
+      const auto lines = read_slip_vtp(slip->frames[i].file);
+      scene.set_slip(lines);
+      legend = slip_legend(lines);
+    }
     for (size_t k = 0; k < styles.size(); ++k) {
-      const std::string title = fmt::format("{}     {}{}     t = {:.{}f} s", pvd.case_name, styles[k].name,
-                                            title_cut, times[n], decimals);
+      const std::string title = fmt::format("{}     {}{}     t = {:.{}f} s{}", pvd.case_name, styles[k].name,
+                                            title_cut, times[n], decimals, legend);
       vtkImageData* image = scene.render(k, title);
       if (n == 0) {
         const std::string problem = blank_frame_problem(image_stats(image, scene_px, background_rgb));

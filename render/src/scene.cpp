@@ -9,7 +9,10 @@
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkCellData.h>
 #include <vtkPointGaussianMapper.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkPolyData.h>
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
@@ -155,6 +158,8 @@ struct Scene::Impl {
   std::vector<vtkSmartPointer<vtkTextActor>> bar_titles;
   vtkNew<vtkTextActor> title;
   vtkNew<vtkWindowToImageFilter> grab;
+  vtkNew<vtkPolyData> slip;  // 2D: the slip surfaces' polylines, over the material
+  vtkNew<vtkActor> slip_actor;
 
   // 3D scenes only.
   bool three_d = false;
@@ -259,6 +264,17 @@ Scene::Scene(const View2D& view, double disc_radius, const std::vector<FieldStyl
   }
 
   s.add_title(h);
+
+  // The slip surfaces' polylines in front of the material, coloured by their kind (set_slip).
+  vtkNew<vtkPolyDataMapper> slip_mapper;
+  slip_mapper->SetInputData(s.slip);
+  slip_mapper->SetScalarModeToUseCellData();
+  slip_mapper->SetColorModeToDirectScalars();
+  s.slip_actor->SetMapper(slip_mapper);
+  s.slip_actor->GetProperty()->SetLineWidth(static_cast<float>(std::max(2.0, h / 240.0)));
+  s.slip_actor->SetPosition(0, 0, 0.5 * disc_radius);
+  flat_colours(s.slip_actor);
+  s.renderer->AddActor(s.slip_actor);
 
   // The fixed 2D camera (parallel projection, looking down -z).
   vtkCamera* cam = s.renderer->GetActiveCamera();
@@ -406,6 +422,24 @@ void Scene::set_frame(const FrameData& frame) {
   copy_subset(frame.material, &frame.fields, side(frame.material, true), s.material);
   copy_subset(frame.material, &frame.fields, side(frame.material, false), s.behind);
   copy_subset(frame.boundary, nullptr, side(frame.boundary, true), s.boundary);
+}
+
+void Scene::set_slip(vtkPolyData* lines) {
+  Impl& s = *impl_;
+  s.slip->Initialize();
+  if (!lines || s.three_d) return;
+  s.slip->SetPoints(lines->GetPoints());
+  s.slip->SetLines(lines->GetLines());
+  vtkDataArray* kind = lines->GetCellData()->GetArray("kind");
+  vtkNew<vtkUnsignedCharArray> rgb;
+  rgb->SetNumberOfComponents(3);
+  rgb->SetNumberOfTuples(lines->GetNumberOfCells());
+  for (vtkIdType c = 0; c < lines->GetNumberOfCells(); ++c) {
+    const bool dead = kind && kind->GetComponent(c, 0) == 1;
+    const std::array<double, 3>& colour = dead ? slip_dead_zone_rgb : slip_plastic_rgb;
+    rgb->SetTuple3(c, 255 * colour[0], 255 * colour[1], 255 * colour[2]);
+  }
+  s.slip->GetCellData()->SetScalars(rgb);
 }
 
 vtkImageData* Scene::render(size_t field, const std::string& title) {

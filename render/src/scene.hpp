@@ -14,6 +14,7 @@
 #include <vector>
 
 class vtkImageData;
+class vtkPolyData;
 
 namespace gransph::render {
 
@@ -51,6 +52,9 @@ std::array<double, 4> scene_area(int width, int height);
 
 inline constexpr std::array<double, 3> background_rgb{1.0, 1.0, 1.0};
 inline constexpr std::array<double, 3> boundary_rgb{0.62, 0.62, 0.62};
+// The slip surfaces (--slip): red reads on both viridis and plasma; the dead zone black.
+inline constexpr std::array<double, 3> slip_plastic_rgb{0.93, 0.0, 0.0};
+inline constexpr std::array<double, 3> slip_dead_zone_rgb{0.0, 0.0, 0.0};
 
 class Scene {
  public:
@@ -68,6 +72,10 @@ class Scene {
   Scene& operator=(const Scene&) = delete;
 
   void set_frame(const FrameData& frame);
+  // 2D scenes: the slip surfaces drawn over the particles (polylines in the world frame with the
+  // cell array kind: 0 the plastic-strain iso-line, red; 1 the dead zone's boundary, black);
+  // null or empty: none.
+  void set_slip(vtkPolyData* lines);
   // Draws field `field` (index into the constructor's list) with the given title line and
   // returns the RGB picture (owned by the scene, valid until the next call).
   vtkImageData* render(size_t field, const std::string& title);

@@ -7,6 +7,8 @@
 //         2D runs: the x-y plane, flat discs. 3D runs: an oblique, shaded view of the material
 //         over a faint bed; with --clip the cut face instead, in OUTDIR/png/<field>_<cut>/
 //         (<cut> e.g. clip_z0.05), named <case>_<field>_<cut>_NNNNNN.png.
+//         --slip (2D): the slip surfaces of `gransph slip` drawn over the particles, in
+//         OUTDIR/png/<field>_slip/<case>_<field>_slip_NNNNNN.png (extracted first if absent).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -34,12 +36,13 @@ struct Options {
   int every = 1;                        // --every N: every N-th frame
   bool mp4 = false;                     // --mp4
   std::optional<Clip> clip;             // --clip AXIS=VALUE (3D runs only)
+  bool slip = false;                    // --slip: the slip surfaces (OUTDIR/<case>_slip.pvd) over the particles (2D)
   bool quiet = false;
 };
 
 // Register the render flags on a CLI11 (sub)command: positional OUTDIR,
 // --field plastic_strain|speed|all, --size WxH, --range MIN:MAX, --log, --every N, --mp4,
-// --clip AXIS=VALUE.
+// --clip AXIS=VALUE, --slip.
 // Values are validated as they are parsed (CLI::ValidationError with a clear message).
 void add_options(CLI::App& cmd, Options& opts);
 
