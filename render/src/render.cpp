@@ -81,8 +81,8 @@ std::string slip_legend(vtkPolyData* lines) {
     vtkDataArray* a = lines->GetFieldData()->GetArray(name);
     return a && a->GetNumberOfTuples() > 0 ? a->GetComponent(0, 0) : NAN;
   };
-  return fmt::format("     red: plastic strain {:g}, black: moved {:.3g} mm", value("slip_threshold"),
-                     1e3 * value("dead_zone_displacement"));
+  return fmt::format("slip surfaces: red, accumulated plastic strain = {:g}; black, the dead zone's boundary "
+                     "(moved {:.3g} mm)", value("slip_threshold"), 1e3 * value("dead_zone_displacement"));
 }
 
 // Decimals for "t = ... s" that tell consecutive frames apart.
@@ -222,15 +222,14 @@ int run(const Options& opts) {
     const size_t i = selected[n];
     const FrameData frame = caching ? std::move(cache[n]) : read_frame(pvd.frames[i].file, opts.fields);
     scene.set_frame(frame);
-    std::string legend;
     if (slip) {
       const auto lines = read_slip_vtp(slip->frames[i].file);
       scene.set_slip(lines);
-      legend = slip_legend(lines);
+      scene.set_slip_legend(slip_legend(lines));
     }
     for (size_t k = 0; k < styles.size(); ++k) {
-      const std::string title = fmt::format("{}     {}{}     t = {:.{}f} s{}", pvd.case_name, styles[k].name,
-                                            title_cut, times[n], decimals, legend);
+      const std::string title = fmt::format("{}     {}{}     t = {:.{}f} s", pvd.case_name, styles[k].name,
+                                            title_cut, times[n], decimals);
       vtkImageData* image = scene.render(k, title);
       if (n == 0) {
         const std::string problem = blank_frame_problem(image_stats(image, scene_px, background_rgb));

@@ -165,7 +165,7 @@ struct Scene::Impl {
   bool three_d = false;
   std::optional<Clip> clip;
   double spacing = 0;
-  vtkNew<vtkTextActor> caption;                         // which way the camera looks
+  vtkNew<vtkTextActor> caption;  // 3D: which way the camera looks; 2D: the slip surfaces' legend
   vtkNew<vtkPolyData> behind;                           // --clip: the material behind the cut layer
   std::vector<vtkSmartPointer<vtkActor>> behind_actors;  // one per field
 
@@ -275,6 +275,12 @@ Scene::Scene(const View2D& view, double disc_radius, const std::vector<FieldStyl
   s.slip_actor->SetPosition(0, 0, 0.5 * disc_radius);
   flat_colours(s.slip_actor);
   s.renderer->AddActor(s.slip_actor);
+  // Their legend: a second, smaller line under the title (as the 3D views' caption), empty
+  // until set_slip_legend().
+  style_text(s.caption->GetTextProperty(), 0.022 * h);
+  s.caption->GetTextProperty()->SetVerticalJustificationToTop();
+  s.caption->SetPosition(side_margin * h, h - 0.068 * h);
+  s.annotation->AddViewProp(s.caption);
 
   // The fixed 2D camera (parallel projection, looking down -z).
   vtkCamera* cam = s.renderer->GetActiveCamera();
@@ -440,6 +446,10 @@ void Scene::set_slip(vtkPolyData* lines) {
     rgb->SetTuple3(c, 255 * colour[0], 255 * colour[1], 255 * colour[2]);
   }
   s.slip->GetCellData()->SetScalars(rgb);
+}
+
+void Scene::set_slip_legend(const std::string& legend) {
+  if (!impl_->three_d) impl_->caption->SetInput(legend.c_str());
 }
 
 vtkImageData* Scene::render(size_t field, const std::string& title) {

@@ -76,6 +76,8 @@ class Scene {
   // cell array kind: 0 the plastic-strain iso-line, red; 1 the dead zone's boundary, black);
   // null or empty: none.
   void set_slip(vtkPolyData* lines);
+  // 2D scenes: a line under the title saying what the slip lines are.
+  void set_slip_legend(const std::string& legend);
   // Draws field `field` (index into the constructor's list) with the given title line and
   // returns the RGB picture (owned by the scene, valid until the next call).
   vtkImageData* render(size_t field, const std::string& title);
