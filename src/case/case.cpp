@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "material/drucker_prager.hpp"
+#include "reference/slip.hpp"
 
 namespace gransph {
 
@@ -61,6 +62,13 @@ const std::vector<Spec>& schema() {
        "at rest: ... for at least this long (checked at every output)"},
       {"case", "checkpoint_interval", &Case::checkpoint_interval, 0.1, "s", 0.0, inf, false, false, {},
        "simulated time between checkpoints (for --restart; also written at the end and on SIGINT/SIGTERM; 0: only then)"},
+      {"case", "slip_surfaces", &Case::slip_surfaces, true, "", -inf, inf, false, false, {},
+       "extract the slip surfaces at the end of the run (as `gransph slip OUTDIR`: slip/*.vtp, *.csv, <name>_slip.pvd, "
+       "the onset's failure plane in run.json); 2D runs only: set false in 3D"},
+      {"case", "slip_threshold", &Case::slip_threshold, reference::default_slip_threshold, "", 0.0, inf, true, false, {},
+       "accumulated plastic strain whose iso-line is the slip surface: 25 × the elastic strain at yield (~0.002), above "
+       "the diffuse yielding before the band forms (0.02–0.05), the lower end of the band (0.05 to > 1) on the shipped "
+       "columns (cases/README.md, Slip surfaces)"},
       // [material]
       {"material", "density", &Case::density, Required{}, "kg/m^3", 1.0, 1e5, false, false, {}, "initial density ρ₀"},
       {"material", "youngs_modulus", &Case::youngs_modulus, Required{}, "Pa", 0.0, 1e12, true, false, {}, "Young's modulus E"},

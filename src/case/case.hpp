@@ -27,6 +27,8 @@ struct Case {
   bool stop_at_rest;
   double rest_speed, rest_duration;
   double checkpoint_interval;
+  bool slip_surfaces;     // extract the slip surfaces after the run (2D)
+  double slip_threshold;  // their plastic-strain iso-value
   // [material]
   double density, youngs_modulus, poisson_ratio, friction_angle, dilatancy_angle, cohesion;
   // [column]

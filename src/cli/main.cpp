@@ -16,6 +16,7 @@
 #ifdef GRANSPH_HAVE_RENDER
 #include "gransph/render/render.hpp"
 #include "gransph/render/report.hpp"
+#include "gransph/render/slip.hpp"
 #endif
 
 namespace {
@@ -106,6 +107,9 @@ int main(int argc, char** argv) {
   gransph::render::ReportOptions report_opts;
   auto* report = app.add_subcommand("report", "plots (PNG) and report.md of verification/validation runs against references");
   gransph::render::add_report_options(*report, report_opts);
+  gransph::render::SlipOptions slip_opts;
+  auto* slip = app.add_subcommand("slip", "a 2D run's slip surfaces per frame (VTP, CSV, pvd) and the onset's failure plane (run.json)");
+  gransph::render::add_slip_options(*slip, slip_opts);
 #endif
 
   try {
@@ -171,6 +175,21 @@ int main(int argc, char** argv) {
                                  c.name, r.status, r.stop_reason, r.frames, r.steps, r.wall_seconds,
                                  r.particle_steps_per_second, r.out_dir.string());
 #ifdef GRANSPH_HAVE_RENDER
+      if (c.slip_surfaces && c.dimension == 3) {
+        if (!quiet)
+          std::cerr << "gransph: note: no slip surfaces: they are extracted from 2D runs only (case.slip_surfaces = "
+                       "false skips this note)\n";
+      } else if (c.slip_surfaces) {
+        gransph::render::SlipOptions so;
+        so.out_dir = r.out_dir.string();
+        so.threshold = c.slip_threshold;
+        so.quiet = quiet;
+        try {
+          gransph::render::extract_slip_surfaces(so);
+        } catch (const std::exception& e) {
+          throw std::runtime_error(std::string("the run is complete, but its slip surfaces failed: ") + e.what());
+        }
+      }
       if (render_after) {
         gransph::render::Options ro;
         ro.out_dir = r.out_dir.string();
@@ -181,12 +200,17 @@ int main(int argc, char** argv) {
         ro.log = true;
         return gransph::render::run(ro);
       }
+#else
+      if (c.slip_surfaces && !quiet)
+        std::cerr << "gransph: note: no slip surfaces: this gransph was built without the renderer's library "
+                     "(GRANSPH_RENDER=OFF), which extracts them\n";
 #endif
       return 0;
     }
 #ifdef GRANSPH_HAVE_RENDER
     if (*render) return gransph::render::run(render_opts);
     if (*report) return gransph::render::run_report(report_opts);
+    if (*slip) return gransph::render::extract_slip_surfaces(slip_opts), 0;
 #endif
   } catch (const gransph::SimulationError& e) {
     std::cerr << "gransph: simulation failed: " << e.what() << "\n";

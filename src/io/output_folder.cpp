@@ -60,6 +60,8 @@ void prepare_output_folder(const fs::path& dir, const std::string& name, bool ov
     fs::remove(dir / (name + ".pvd"), ec);
     fs::remove_all(dir / "frames", ec);
     fs::remove_all(dir / "png", ec);
+    fs::remove(dir / (name + "_slip.pvd"), ec);  // the slip surfaces (gransph slip)
+    fs::remove_all(dir / "slip", ec);
   }
   create_frames_folder(dir);
   check_writable(dir);
