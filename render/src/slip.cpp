@@ -18,7 +18,7 @@ double cubic_spline(double r, double h) {
   return 0;
 }
 
-constexpr long max_nodes = 40'000'000;  // ~1 GB of grid: a run thrown far beyond its bed
+constexpr long max_nodes = 10'000'000;  // ~300 MB of grid: a run thrown far beyond its bed
 
 // Grid edges: the horizontal edge from node (i, j) to (i+1, j) is 2n, the vertical one to
 // (i, j+1) is 2n + 1, n = j·nx + i.
