@@ -46,25 +46,28 @@ for f in simple_shear.pvd frames/simple_shear_000000.vtu frames/simple_shear_000
   [ -s "$work/run/$f" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: missing $f"; }
 done
 grep -q '"status": "completed"' "$work/run/run.json" && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: run.json status"; }
-ls -a "$work/run" "$work/run/frames" "$work/run/slip" | grep -q '\.tmp' && { fails=$((fails + 1)); echo "FAILED: temporary files left"; } || passes=$((passes + 1))
+ls -a "$work/run" "$work/run/frames" "$work/run/slip" 2>/dev/null | grep -q '\.tmp' && { fails=$((fails + 1)); echo "FAILED: temporary files left"; } || passes=$((passes + 1))
 
 # Slip surfaces: extracted at the end of a 2D run unless case.slip_surfaces = false; gransph slip
-# names a folder it cannot use.
-for f in simple_shear_slip.pvd slip/simple_shear_slip_000000.vtp slip/simple_shear_slip_000000.csv; do
-  [ -s "$work/run/$f" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: missing $f"; }
-done
-grep -q '"slip_surface"' "$work/run/run.json" && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: run.json slip_surface"; }
-expect "slip again" 0 "^slip simple_shear: 3 frames" -- "$gransph" slip "$work/run"
-expect "slip: no folder" 2 "gransph: error: $work/nope: no such output folder" -- "$gransph" slip "$work/nope"
-mkdir -p "$work/empty"
-expect "slip: not a run" 2 "$work/empty: no .pvd file in this output folder" -- "$gransph" slip "$work/empty"
-expect "slip off" 0 "" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/noslip" --quiet --set case.end_time=0.0004 --set case.slip_surfaces=false
-[ ! -e "$work/noslip/slip" ] && [ ! -e "$work/noslip/simple_shear_slip.pvd" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: slip surfaces written with case.slip_surfaces = false"; }
-# The Bui column at 4 mm: the band crosses within 0.08 s and its plane is reported (the angle
-# itself is cases/README.md's finding, not held here).
-expect "slip onset" 0 "onset: t = [0-9.]+ s \(frame [0-9]+\): failure plane at [0-9.]+ deg from the horizontal" -- \
-  "$gransph" run "$src/cases/column_collapse_bui2008.toml" --out "$work/bui" --threads 1 \
-  --set numerics.particle_spacing=0.004 --set case.end_time=0.08
+# names a folder it cannot use. Not in a build without the renderer's library (GRANSPH_RENDER=OFF,
+# the sanitizer build), which has no `gransph slip`.
+if "$gransph" slip --help > /dev/null 2>&1; then
+  for f in simple_shear_slip.pvd slip/simple_shear_slip_000000.vtp slip/simple_shear_slip_000000.csv; do
+    [ -s "$work/run/$f" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: missing $f"; }
+  done
+  grep -q '"slip_surface"' "$work/run/run.json" && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: run.json slip_surface"; }
+  expect "slip again" 0 "^slip simple_shear: 3 frames" -- "$gransph" slip "$work/run"
+  expect "slip: no folder" 2 "gransph: error: $work/nope: no such output folder" -- "$gransph" slip "$work/nope"
+  mkdir -p "$work/empty"
+  expect "slip: not a run" 2 "$work/empty: no .pvd file in this output folder" -- "$gransph" slip "$work/empty"
+  expect "slip off" 0 "" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/noslip" --quiet --set case.end_time=0.0004 --set case.slip_surfaces=false
+  [ ! -e "$work/noslip/slip" ] && [ ! -e "$work/noslip/simple_shear_slip.pvd" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: slip surfaces written with case.slip_surfaces = false"; }
+  # The Bui column at 4 mm: the band crosses within 0.08 s and its plane is reported (the angle
+  # itself is cases/README.md's finding, not held here).
+  expect "slip onset" 0 "onset: t = [0-9.]+ s \(frame [0-9]+\): failure plane at [0-9.]+ deg from the horizontal" -- \
+    "$gransph" run "$src/cases/column_collapse_bui2008.toml" --out "$work/bui" --threads 1 \
+    --set numerics.particle_spacing=0.004 --set case.end_time=0.08
+fi
 
 echo "cli: $passes passed, $fails failed"
 [ "$fails" -eq 0 ]
