@@ -51,6 +51,18 @@ void write_run_record(const std::filesystem::path& dir, const Case& c, const Run
     j["checkpoint"] = {{"file", r.checkpoint.filename().string()}, {"time", r.checkpoint_time}};
   if (r.restarts > 0) j["restarts"] = r.restarts, j["restarted_from_time"] = r.restarted_from;
   if (!r.command_line.empty()) j["command_line"] = r.command_line;
+  const TimeStepRecord& t = r.time_step;
+  if (t.dt_max > 0) {
+    // A bound that never applied (no viscosity, nothing accelerating) is null.
+    auto bound = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["time_step"] = {
+        {"steps_set_by", {{"acoustic", t.acoustic}, {"viscous", t.viscous}, {"force", t.force}, {"frame_time", t.frame_time}}},
+        {"smallest_bound_s", {{"acoustic", bound(t.smallest_acoustic)}, {"viscous", bound(t.smallest_viscous)},
+                              {"force", bound(t.smallest_force)}}},
+        {"dt_min_s", t.dt_min},
+        {"dt_max_s", t.dt_max}};
+    if (t.density_ratio_max > 0) j["time_step"]["density_ratio_range"] = {t.density_ratio_min, t.density_ratio_max};
+  }
   write_file_atomically(dir / "run.json", j.dump(2) + "\n");
 }
 

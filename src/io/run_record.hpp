@@ -1,6 +1,7 @@
 #pragma once
 // The run record, run.json: what ran (the resolved case, the command line, the revision), how
 // far it got and how fast. Rewritten atomically when the run starts ("running") and ends.
+#include <cmath>
 #include <cstddef>
 #include <filesystem>
 #include <map>
@@ -9,6 +10,15 @@
 #include "case/case.hpp"
 
 namespace gransph {
+
+// Which bound of METHOD.md §4 set the steps, and how close the others came (run.json
+// "time_step"); counted from the start of this process (a restarted run: since the restart).
+struct TimeStepRecord {
+  long acoustic = 0, viscous = 0, force = 0, frame_time = 0;  // steps set by each (frame_time: shortened to a frame)
+  double smallest_acoustic = INFINITY, smallest_viscous = INFINITY, smallest_force = INFINITY;  // [s]
+  double dt_min = INFINITY, dt_max = 0;  // [s], the steps taken
+  double density_ratio_min = INFINITY, density_ratio_max = 0;  // ρ/ρ₀ of the material, at the frames
+};
 
 struct RunRecord {
   std::string status, stop_reason;
@@ -23,6 +33,7 @@ struct RunRecord {
   int restarts = 0;
   double restarted_from = -1;
   std::string command_line;  // empty: not recorded
+  TimeStepRecord time_step;
 };
 
 // Writes dir/run.json; throws Error naming the file on failure.

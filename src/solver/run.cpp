@@ -40,6 +40,26 @@ SimulationError step_collapsed(const Solver<Dim>& solver, double dt) {
       solver.time(), solver.steps() + 1, dt, p.n_material ? p.id[worst] : -1, amax, umax));
 }
 
+// Which bound set this step (METHOD.md §4), for run.json.
+void tally(TimeStepRecord& t, const StepLimits& l, double dt) {
+  if (dt < l.dt()) ++t.frame_time;
+  else if (l.acoustic <= std::min(l.viscous, l.force)) ++t.acoustic;
+  else if (l.viscous <= l.force) ++t.viscous;
+  else ++t.force;
+  t.smallest_acoustic = std::min(t.smallest_acoustic, l.acoustic);
+  t.smallest_viscous = std::min(t.smallest_viscous, l.viscous);
+  t.smallest_force = std::min(t.smallest_force, l.force);
+  t.dt_min = std::min(t.dt_min, dt), t.dt_max = std::max(t.dt_max, dt);
+}
+
+template <int Dim>
+void tally_density(TimeStepRecord& t, const Particles<Dim>& p, double rho0) {
+  for (std::size_t a = 0; a < p.n_material; ++a) {
+    t.density_ratio_min = std::min(t.density_ratio_min, p.rho[a] / rho0);
+    t.density_ratio_max = std::max(t.density_ratio_max, p.rho[a] / rho0);
+  }
+}
+
 // What a failed run leaves to look at: the last good frame and the newest checkpoint.
 template <int Dim>
 std::string kept_after_failure(const fs::path& dir, const FrameOutput<Dim>& output, const RunResult& result) {
@@ -85,6 +105,7 @@ RunRecord record_of(const std::string& status, const RunResult& result, const So
   r.checkpoint = result.checkpoint, r.checkpoint_time = result.checkpoint_time;
   r.restarts = restarts, r.restarted_from = result.restarted_from;
   r.command_line = command_line;
+  r.time_step = result.time_step;
   return r;
 }
 
@@ -193,11 +214,14 @@ RunResult run(const Case& c, const RunOptions& options) {
       checkpoint(false);  // a good state to come back to, whatever happens next
     }
     while (true) {
-      const double dt = schedule.step(solver.time(), solver.stable_dt());
+      const StepLimits limits = solver.step_limits();
+      const double dt = schedule.step(solver.time(), limits.dt());
       if (schedule.collapsed(dt)) throw step_collapsed(solver, dt);
+      tally(result.time_step, limits, dt);
       solver.step(dt);
       progress(false);
       if (schedule.output_due(solver.time())) {
+        tally_density(result.time_step, solver.particles(), c.density);
         const FrameDiagnostics d = output.write(solver.particles(), solver.time());
         const Schedule::Stop stop = schedule.frame_written(solver.time(), d.bulk_max_speed);
         if (stop != Schedule::Stop::none) {

@@ -50,6 +50,7 @@ struct RunResult {
   std::filesystem::path checkpoint;  // the newest checkpoint written (or kept)
   double checkpoint_time = -1;
   double restarted_from = -1;        // simulated time of the checkpoint continued from (-1: fresh run)
+  TimeStepRecord time_step;          // which bound set the steps (run.json "time_step")
 };
 
 // Runs the case; a simulation failure is reported in the result (status) after everything

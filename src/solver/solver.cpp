@@ -77,7 +77,7 @@ void Solver<Dim>::update_neighbours() {
 }
 
 template <int Dim>
-double Solver<Dim>::stable_dt() const {
+StepLimits Solver<Dim>::step_limits() const {
   const std::size_t n = p_.n_material;
   double umax2 = 0.0, amax2 = 0.0, eta_max = 0.0;
 #pragma omp parallel for reduction(max : umax2, amax2, eta_max)
@@ -87,10 +87,12 @@ double Solver<Dim>::stable_dt() const {
     eta_max = std::max(eta_max, p_.eta[a]);
   }
   const Case& c = case_data_;
-  double dt = c.cfl * h_ / (c_p_ + std::sqrt(umax2));
-  if (eta_max > 0.0) dt = std::min(dt, c.cfl_viscous * rho0_ * h_ * h_ / eta_max);
-  if (amax2 > 0.0) dt = std::min(dt, c.cfl_force * std::sqrt(h_ / std::sqrt(amax2)));
-  return dt;
+  constexpr double none = std::numeric_limits<double>::infinity();
+  StepLimits l;
+  l.acoustic = c.cfl * h_ / (c_p_ + std::sqrt(umax2));
+  l.viscous = eta_max > 0.0 ? c.cfl_viscous * rho0_ * h_ * h_ / eta_max : none;
+  l.force = amax2 > 0.0 ? c.cfl_force * std::sqrt(h_ / std::sqrt(amax2)) : none;
+  return l;
 }
 
 template <int Dim>

@@ -4,6 +4,7 @@
 //   kick–drift → neighbours → wall velocity → stress → wall stress → momentum → kick.
 // Prescribed-motion cases (simple shear) have their own driver: drift → neighbours → prescribed
 // velocity → stress. Works in the bed-aligned frame: gravity g(sin θ, −cos θ[, 0]).
+#include <algorithm>
 #include <array>
 #include <string>
 
@@ -25,6 +26,13 @@ struct SolverState {
 };
 
 // Wall-clock seconds spent per phase, summed over steps.
+// The three bounds of METHOD.md §4 for the current state [s] (+∞ where a bound does not apply):
+// acoustic C_cfl h/(c_p + |u|max), viscous C_visc ρ₀h²/η_max, force C_f √(h/|a|max).
+struct StepLimits {
+  double acoustic, viscous, force;
+  double dt() const { return std::min(acoustic, std::min(viscous, force)); }
+};
+
 struct PhaseTimes {
   double neighbours = 0, boundary = 0, stress = 0, forces = 0, integration = 0;
   double total() const { return neighbours + boundary + stress + forces + integration; }
@@ -51,8 +59,9 @@ class Solver {
   void boundary_stress();            // dummy stresses from the material
   void accelerations();              // momentum: ∇·σ/ρ, the diffusive term, the bed friction, g
   void kick(double dt);              // u += ½Δt a
-  // Largest stable step for the current state (METHOD.md §4).
-  double stable_dt() const;
+  // Largest stable step for the current state (METHOD.md §4): the smallest of step_limits().
+  double stable_dt() const { return step_limits().dt(); }
+  StepLimits step_limits() const;
 
   const Particles<Dim>& particles() const { return p_; }
   Particles<Dim>& particles() { return p_; }
