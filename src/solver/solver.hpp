@@ -5,6 +5,7 @@
 // Prescribed-motion cases (simple shear) have their own driver: drift → neighbours → prescribed
 // velocity → stress. Works in the computational frame of the Bed (bed/bed.hpp): for a straight
 // bed the bed-aligned frame, gravity g(sin θ, −cos θ[, 0]).
+#include <algorithm>
 #include <array>
 #include <string>
 
@@ -23,6 +24,13 @@ namespace gransph {
 struct SolverState {
   double time = 0.0, last_dt = 0.0;
   long steps = 0;
+};
+
+// The three bounds of METHOD.md §4 for the current state [s] (+∞ where a bound does not apply):
+// acoustic C_cfl h/(c_p + |u|max), viscous C_visc ρ₀h²/η_max, force C_f √(h/|a|max).
+struct StepLimits {
+  double acoustic, viscous, force;
+  double dt() const { return std::min(acoustic, std::min(viscous, force)); }
 };
 
 // Wall-clock seconds spent per phase, summed over steps.
@@ -52,8 +60,9 @@ class Solver {
   void boundary_stress();            // dummy stresses from the material
   void accelerations();              // momentum: ∇·σ/ρ, the diffusive term, the bed friction, g
   void kick(double dt);              // u += ½Δt a
-  // Largest stable step for the current state (METHOD.md §4).
-  double stable_dt() const;
+  // Largest stable step for the current state (METHOD.md §4): the smallest of step_limits().
+  double stable_dt() const { return step_limits().dt(); }
+  StepLimits step_limits() const;
 
   const Particles<Dim>& particles() const { return p_; }
   Particles<Dim>& particles() { return p_; }
