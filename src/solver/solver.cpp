@@ -14,6 +14,20 @@ namespace gransph {
 namespace {
 constexpr double deg = M_PI / 180.0;
 
+// f(b₁, b₂, …) with each run-time flag bᵢ as std::true_type or std::false_type: a loop templated on
+// its options is instantiated for every combination and chosen once, outside the loop.
+template <class F>
+void with_options(F&& f) {
+  f();
+}
+template <class F, class... Flags>
+void with_options(F&& f, bool flag, Flags... rest) {
+  auto bind = [&](auto value) {
+    with_options([&](auto... tail) { f(value, tail...); }, rest...);
+  };
+  flag ? bind(std::true_type{}) : bind(std::false_type{});
+}
+
 struct Stopwatch {
   double& sink;
   double start = omp_get_wtime();
@@ -67,13 +81,13 @@ Solver<Dim>::Solver(const Case& c)
 template <int Dim>
 void Solver<Dim>::build_neighbours() {
   Stopwatch sw{timers_.neighbours};
-  nbr_.update(p_.x, p_.n_material, kernel_, true);
+  nbr_.update(p_.x, p_.n_material, kernel_, true, summation_density_ ? &p_.mass : nullptr);
 }
 
 template <int Dim>
 void Solver<Dim>::update_neighbours() {
   Stopwatch sw{timers_.neighbours};
-  nbr_.update(p_.x, p_.n_material, kernel_);
+  nbr_.update(p_.x, p_.n_material, kernel_, false, summation_density_ ? &p_.mass : nullptr);
 }
 
 template <int Dim>
@@ -204,42 +218,35 @@ void Solver<Dim>::boundary_velocity() {
   }
 }
 
+// Velocity gradient (∇u)_a = Σ_b V_b (u_b − u_a) ⊗ ∇_a W_ab and Dρ_a/Dt = Σ_b m_b u_ab·∇_a W_ab (or
+// the summation density); then the stress update of each particle on its own. The options the
+// pair sums branch on are template arguments: no test of them per pair.
 template <int Dim>
-void Solver<Dim>::stress_update(double dt) {
-  Stopwatch sw{timers_.stress};
+template <bool Summation, bool Corrected, bool StressDiffusion>
+void Solver<Dim>::velocity_gradient_and_stress(double dt) {
   const std::size_t n = p_.n_material;
   const double eta0 = material_.shear_modulus() * dt;  // μ_e Δt (I&G 13)
   const bool moving_walls = case_data_.setup_kind == Setup::simple_shear;
-  const bool summation = summation_density_;
-  const double W0 = kernel_.W(0.0);
-  const bool stress_diffusion = case_data_.stress_diffusion > 0.0;
   const double zeta_hc = case_data_.stress_diffusion * h_ * c_p_, eps = 0.01 * h_ * h_;
-  if (stress_diffusion) sigma_new_.resize(n);
+  const auto& volume = volume_;
   auto& sigma_new = sigma_new_;
-  // V_b = m_b/ρ_b of every particle, read by all its neighbours.
-  volume_.resize(p_.size());
-  auto& volume = volume_;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < p_.size(); ++i) volume[i] = p_.mass[i] / p_.rho[i];
-  // Velocity gradient (∇u)_a = Σ_b V_b (u_b − u_a) ⊗ ∇_a W_ab and Dρ_a/Dt = Σ_b m_b u_ab·∇_a W_ab;
-  // then the stress update of each particle on its own.
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     M grad_u = M::Zero(), A = M::Zero();
     Tensor3 laplace_sigma = Tensor3::Zero();
-    double drho = 0.0, rho_sum = summation ? p_.mass[a] * W0 : 0.0;
+    double drho = 0.0;
     const V xa = p_.x[a], ua = p_.u[a];
     const Tensor3& sigma_a = p_.sigma[a];
-    for (auto q = nbr_.begin(a); q < nbr_.end(a); ++q) {
+    auto pair = [&](std::uint32_t q, auto wall) {
       const auto b = nbr_.j(q);
       const V x_ab = xa - p_.x[b];
       const double F = nbr_.F(q);
       const V gradW = F * x_ab;
       const V du = p_.u[b] - ua;
       const double V_b = volume[b];
-      grad_u.noalias() += V_b * du * gradW.transpose();
-      A.noalias() -= V_b * x_ab * gradW.transpose();
-      if (stress_diffusion) {
+      add_outer<Dim>(grad_u, V_b * du, gradW);               // grad_u += V_b du ⊗ ∇W
+      if constexpr (Corrected) sub_outer<Dim>(A, V_b * x_ab, gradW);  // A −= V_b x_ab ⊗ ∇W
+      if constexpr (StressDiffusion) {
         // ∇²σ_a ≈ 2 Σ_b V_b (σ_a − σ_b − Δσ_static)(x_ab·∇W)/(r² + 0.01h²) on the dynamic part: the
         // hydrostatic difference Δσ_static = −ρ₀ (g·x_ab) I is removed, so a geostatic state is left
         // alone where the support is cut by the free surface.
@@ -251,30 +258,53 @@ void Solver<Dim>::stress_update(double dt) {
       // Continuity sees the wall's own velocity (at rest), not the mirrored dummy velocity
       // (Adami et al. 2012): a particle sliding along the bed neither compresses nor dilates.
       // (The simple-shear frame moves with the prescribed field: its velocity is its own.)
-      if (summation) rho_sum += p_.mass[b] * kernel_.W(x_ab.norm());
-      else drho -= p_.mass[b] * (b < n || moving_walls ? du : V(-ua)).dot(gradW);
-    }
+      if constexpr (!Summation) drho -= p_.mass[b] * (!wall || moving_walls ? du : V(-ua)).dot(gradW);
+    };
+    for (auto q = nbr_.begin(a); q < nbr_.wall_begin(a); ++q) pair(q, std::false_type{});
+    for (auto q = nbr_.wall_begin(a); q < nbr_.end(a); ++q) pair(q, std::true_type{});
     // Free-surface summation density (as SPHinXsys): ρ = ρ_Σ + max(0, ρ_prev − ρ_Σ) ρ₀/ρ_prev
-    // takes the summation where the support is full and keeps ρ ≈ ρ₀ where it is cut by the
-    // free surface; stored as a rate so the update below stays one formula.
-    if (summation) {
-      const double rho_prev = p_.rho[a];
+    // takes the summation ρ_Σ = Σ_b m_b W_ab (made with the neighbour list) where the support is
+    // full and keeps ρ ≈ ρ₀ where it is cut by the free surface; stored as a rate so the update
+    // below stays one formula.
+    if constexpr (Summation) {
+      const double rho_sum = nbr_.mass_sum(a), rho_prev = p_.rho[a];
       const double rho_new = rho_sum + std::max(0.0, rho_prev - rho_sum) * rho0_ / rho_prev;
       drho = (rho_new - rho_prev) / dt;
     }
     drho_dt_[a] = drho;
     // Kernel-gradient correction: exact for a linear velocity field, where A is well conditioned.
-    if (corrected_gradient_ && A.determinant() > 0.25) grad_u = grad_u * A.inverse();
+    if constexpr (Corrected)
+      if (A.determinant() > 0.25) grad_u = grad_u * A.inverse();
     const Tensor3 strain_rate = embed<Dim>(0.5 * (grad_u + grad_u.transpose()));  // (I&G 4)
     const Tensor3 spin = embed<Dim>(0.5 * (grad_u - grad_u.transpose()));         // (I&G 5)
     // Stress diffusion ζ h c_p ∇²σ (Feng et al. 2021, as GeoDualSPHysics and SPHinXsys) joins the
     // elastic trial, before the corrections.
     const StressUpdate s = material_.update(sigma_a, strain_rate, spin, dt, zeta_hc * laplace_sigma);
     // With the stress diffusion the neighbours still read the old σ_a: written back below.
-    (stress_diffusion ? sigma_new[a] : p_.sigma[a]) = s.sigma;
+    (StressDiffusion ? sigma_new[a] : p_.sigma[a]) = s.sigma;
     p_.plastic_strain[a] += s.plastic_strain_increment;
     p_.eta[a] = diffusion_coefficient(diffusion_, material_, s.sigma, strain_rate, eta0);
   }
+}
+
+template <int Dim>
+void Solver<Dim>::stress_update(double dt) {
+  Stopwatch sw{timers_.stress};
+  const std::size_t n = p_.n_material;
+  const bool stress_diffusion = case_data_.stress_diffusion > 0.0;
+  if (stress_diffusion) sigma_new_.resize(n);
+  auto& sigma_new = sigma_new_;
+  // V_b = m_b/ρ_b of every particle, read by all its neighbours.
+  volume_.resize(p_.size());
+  auto& volume = volume_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < p_.size(); ++i) volume[i] = p_.mass[i] / p_.rho[i];
+  with_options(
+      [&](auto summation, auto corrected, auto diffusion) {
+        velocity_gradient_and_stress<decltype(summation)::value, decltype(corrected)::value,
+                                     decltype(diffusion)::value>(dt);
+      },
+      summation_density_, corrected_gradient_, stress_diffusion);
   // Density and stress after every particle has read its neighbours' old values (I&G 1).
   std::size_t bad = n;
 #pragma omp parallel for reduction(min : bad)
@@ -340,8 +370,6 @@ void Solver<Dim>::accelerations() {
   const std::size_t n = p_.n_material;
   const bool viscous = diffusion_.model != Diffusion::none && diffusion_.model != Diffusion::artificial_viscosity;
   const bool artificial = diffusion_.model == Diffusion::artificial_viscosity;
-  const double eps = 0.01 * h_ * h_;
-  const double av_alpha = case_data_.av_alpha, av_beta = case_data_.av_beta;
   const bool contact = case_data_.contact_threshold > 0.0;
   const double contact_threshold = case_data_.contact_threshold;
   // In-plane σ/ρ² of every particle, read by all its neighbours.
@@ -358,26 +386,40 @@ void Solver<Dim>::accelerations() {
     }
   }
 
+  with_options([&](auto viscous, auto artificial) {
+    momentum<decltype(viscous)::value, decltype(artificial)::value>();
+  }, viscous, artificial);
+}
+
+// The momentum sum of each material particle (I&G 2) with the diffusive term of its kind (template
+// arguments: no test of it per pair), the bed friction, and gravity.
+template <int Dim>
+template <bool Viscous, bool Artificial>
+void Solver<Dim>::momentum() {
+  const std::size_t n = p_.n_material;
+  const double eps = 0.01 * h_ * h_;
+  const double av_alpha = case_data_.av_alpha, av_beta = case_data_.av_beta;
+  const auto& s_rho2 = s_rho2_;
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     V acc = V::Zero(), bed = V::Zero(), bed_normal = V::Zero();
     const V xa = p_.x[a], ua = p_.u[a];
+    const M s_a = s_rho2[a];
     const double rho_a = p_.rho[a], eta_a = p_.eta[a];
-    for (auto q = nbr_.begin(a); q < nbr_.end(a); ++q) {
-      const auto b = nbr_.j(q);
+    // The force per unit mass from neighbour b (pair q), whose η is eta_b.
+    auto force = [&](std::uint32_t q, std::uint32_t b, double eta_b) {
       const V x_ab = xa - p_.x[b];
       const double F = nbr_.F(q);
       const V gradW = F * x_ab;
       const double m_b = p_.mass[b];
       // (1/ρ ∇·σ)_a = Σ_b m_b (σ_a/ρ_a² + σ_b/ρ_b²)·∇_a W_ab
-      V f = m_b * ((s_rho2[a] + s_rho2[b]) * gradW);
+      V f = m_b * ((s_a + s_rho2[b]) * gradW);
       const V u_ab = ua - p_.u[b];
       const double r2 = x_ab.squaredNorm();
-      if (viscous) {
+      if constexpr (Viscous) {
         // (1/ρ ∇·(η∇u))_a, Morris et al. (1997): Σ m_b (η_a+η_b)/(ρ_aρ_b) (x_ab·∇W)/(r²+0.01h²) u_ab
-        const double eta_b = b >= n ? eta_a : p_.eta[b];
         f += (m_b * (eta_a + eta_b) / (rho_a * p_.rho[b]) * F * r2 / (r2 + eps)) * u_ab;
-      } else if (artificial) {
+      } else if constexpr (Artificial) {
         const double ux = u_ab.dot(x_ab);
         if (ux < 0.0) {
           const double mu = h_ * ux / (r2 + eps);
@@ -385,7 +427,17 @@ void Solver<Dim>::accelerations() {
           f -= m_b * Pi * gradW;
         }
       }
-      if (b >= n && condition_of(b) == BedCondition::friction) {
+      return f;
+    };
+    for (auto q = nbr_.begin(a); q < nbr_.wall_begin(a); ++q) {
+      const auto b = nbr_.j(q);
+      acc += force(q, b, p_.eta[b]);
+    }
+    // Dummy neighbours carry the particle's own η.
+    for (auto q = nbr_.wall_begin(a); q < nbr_.end(a); ++q) {
+      const auto b = nbr_.j(q);
+      V f = force(q, b, eta_a);
+      if (condition_of(b) == BedCondition::friction) {
         // Coulomb bed: a bed contact can push but not pull (no adhesion); the particle's bed
         // forces are summed, then capped together below.
         const V& nb = p_.normal[b];

@@ -80,6 +80,11 @@ class Solver {
   void update_neighbours();
   static constexpr double neighbour_skin_ratio = 0.1;  // skin / kernel support
   void prescribe_shear_velocity();
+  // The pair sums of stress_update() and accelerations(), templated on the options they branch on.
+  template <bool Summation, bool Corrected, bool StressDiffusion>
+  void velocity_gradient_and_stress(double dt);
+  template <bool Viscous, bool Artificial>
+  void momentum();
   void advance_clock(double dt) { time_ += dt, last_dt_ = dt, ++steps_; }
   void check_domain() const;
   // The condition of dummy particle d: the side walls' in 3D (normal along z), else the bed's.

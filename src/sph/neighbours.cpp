@@ -134,28 +134,48 @@ void NeighbourList<Dim>::build_candidates(const std::vector<V>& x, std::size_t n
 }
 
 template <int Dim>
-void NeighbourList<Dim>::refresh(const std::vector<V>& x, const Kernel& kernel, bool boundary_W) {
-  const std::size_t n = x.size();
-  const std::size_t first_W = boundary_W ? n_material_ : n;
-  const double r2max = kernel.support() * kernel.support();
+void NeighbourList<Dim>::refresh(const std::vector<V>& x, const Kernel& kernel, bool boundary_W,
+                                 const std::vector<double>* mass) {
+  const std::size_t n = x.size(), n_material = n_material_;
+  const std::size_t first_W = boundary_W ? n_material : n;
+  const double r2max = kernel.support() * kernel.support(), W0 = kernel.W(0.0);
+  wall_begin_.resize(n);
+  mass_sum_.resize(mass ? n_material : 0);
   std::size_t pairs = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
-  for (std::size_t i = 0; i < n; ++i) {
+  // Row i's in-support pairs with value(jj, r) each (a row of one kind: no test per pair); returns
+  // their count.
+  auto filter = [&](std::size_t i, auto&& value) {
     const V xi = x[i];
-    const bool want_W = i >= first_W;
-    std::uint32_t p = offset_[i];
+    std::uint32_t p = offset_[i], material = 0;
     for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
       const std::uint32_t jj = candidate_[k];
       const double r2 = (xi - x[jj]).squaredNorm();
       if (r2 < r2max) {
-        const double r = std::sqrt(r2);
         j_[p] = jj;
-        value_[p] = want_W ? kernel.W(r) : kernel.gradient_factor(r);
+        value_[p] = value(jj, std::sqrt(r2));
         ++p;
+        material += jj < n_material;
       }
     }
     end_[i] = p;
-    pairs += p - offset_[i];
+    wall_begin_[i] = offset_[i] + material;
+    return p - offset_[i];
+  };
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i >= first_W) {
+      pairs += filter(i, [&](std::uint32_t, double r) { return kernel.W(r); });
+    } else if (mass && i < n_material) {
+      const std::vector<double>& m = *mass;
+      double sum = m[i] * W0;
+      pairs += filter(i, [&](std::uint32_t jj, double r) {
+        sum += m[jj] * kernel.W(r);
+        return kernel.gradient_factor(r);
+      });
+      mass_sum_[i] = sum;
+    } else {
+      pairs += filter(i, [&](std::uint32_t, double r) { return kernel.gradient_factor(r); });
+    }
   }
   pairs_ = pairs;
 }
@@ -163,12 +183,12 @@ void NeighbourList<Dim>::refresh(const std::vector<V>& x, const Kernel& kernel, 
 template <int Dim>
 void NeighbourList<Dim>::build(const std::vector<V>& x, std::size_t n_material, const Kernel& kernel) {
   build_candidates(x, n_material, kernel.support() + skin_);
-  refresh(x, kernel, false);
+  refresh(x, kernel, false, nullptr);
 }
 
 template <int Dim>
 bool NeighbourList<Dim>::update(const std::vector<V>& x, std::size_t n_material, const Kernel& kernel,
-                           bool rebuild) {
+                                bool rebuild, const std::vector<double>* mass) {
   rebuild = rebuild || builds_ == 0 || x.size() != x_build_.size() || n_material != n_material_ || !(skin_ > 0.0);
   if (!rebuild) {
     // Rebuild once a particle moved skin/2 (less a margin for round-off in the distance tests):
@@ -184,7 +204,7 @@ bool NeighbourList<Dim>::update(const std::vector<V>& x, std::size_t n_material,
     rebuild = !(d2max < limit * limit);
   }
   if (rebuild) build_candidates(x, n_material, kernel.support() + skin_);
-  refresh(x, kernel, true);
+  refresh(x, kernel, true, mass);
   return rebuild;
 }
 

@@ -12,7 +12,10 @@
 // checkpoint with a fresh build sums exactly as an uninterrupted one.
 // Particles [0, n_material) are material, the rest boundary. A material particle lists every
 // neighbour; a boundary particle lists only material ones (all its sums need). Every pass is a
-// per-particle gather: the lists are the same for any thread count.
+// per-particle gather: the lists are the same for any thread count. As a row is ascending, a
+// material particle's material neighbours come first, [begin, wall_begin), its boundary ones after,
+// [wall_begin, end): a sum can run over the two parts in two loops in the same order, without a
+// test per pair.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -37,17 +40,23 @@ class NeighbourList {
   // The in-support list for the current x, rebuilding the candidates if needed (see above).
   // Stores F for material particles and W for boundary ones (W(p), not F(p)): each needs only
   // that. `rebuild` forces a fresh build of the candidates. Returns whether it rebuilt.
-  bool update(const std::vector<V>& x, std::size_t n_material, const Kernel& kernel, bool rebuild = false);
+  // With `mass`, also the kernel sum Σ_b m_b W_ab (b = a included, in ascending b after m_a W(0)) of
+  // each material particle, the summation density: it needs the distances this pass has at hand.
+  bool update(const std::vector<V>& x, std::size_t n_material, const Kernel& kernel, bool rebuild = false,
+              const std::vector<double>* mass = nullptr);
   // Sort the particles into cells of the search radius only (no lists): for reordering.
   void sort_into_cells(const std::vector<V>& x, const Kernel& kernel);
 
   std::uint32_t begin(std::size_t i) const { return offset_[i]; }
   std::uint32_t end(std::size_t i) const { return end_[i]; }
+  std::uint32_t wall_begin(std::size_t i) const { return wall_begin_[i]; }  // first boundary neighbour
   std::uint32_t j(std::uint32_t p) const { return j_[p]; }
   // (dW/dr)/r of pair p; after `update`, for material particles only
   double F(std::uint32_t p) const { return value_[p]; }
   // W of pair p, after `update`, for boundary particles only
   double W(std::uint32_t p) const { return value_[p]; }
+  // Σ_b m_b W_ab of material particle i from the last `update` given the masses
+  double mass_sum(std::size_t i) const { return mass_sum_[i]; }
   std::size_t pairs() const { return pairs_; }       // in-support pairs
   std::size_t candidates() const { return candidate_.size(); }
   long builds() const { return builds_; }
@@ -58,19 +67,20 @@ class NeighbourList {
 
   // Memory held per candidate pair and per particle (for the benchmark's accounting).
   static constexpr std::size_t bytes_per_pair = 2 * sizeof(std::uint32_t) + sizeof(double);
-  static constexpr std::size_t bytes_per_particle = 5 * sizeof(std::uint32_t) + sizeof(V);
+  static constexpr std::size_t bytes_per_particle = 6 * sizeof(std::uint32_t) + sizeof(V) + sizeof(double);
 
  private:
   void sort_cells(const std::vector<V>& x, double cell);
   void build_candidates(const std::vector<V>& x, std::size_t n_material, double radius);
-  void refresh(const std::vector<V>& x, const Kernel& kernel, bool boundary_W);
+  void refresh(const std::vector<V>& x, const Kernel& kernel, bool boundary_W, const std::vector<double>* mass);
 
   double skin_ = 0.0;
   long builds_ = 0;
   std::size_t n_material_ = 0, pairs_ = 0;
   // candidates (CSR) and the in-support list, stored in the candidates' slots
-  std::vector<std::uint32_t> offset_, candidate_, end_, j_;
-  std::vector<double> value_;  // F, or W for boundary particles after `update`
+  std::vector<std::uint32_t> offset_, candidate_, end_, wall_begin_, j_;
+  std::vector<double> value_;     // F, or W for boundary particles after `update`
+  std::vector<double> mass_sum_;  // Σ_b m_b W_ab per material particle
   std::vector<V> x_build_;  // positions at the last build
   // cell list
   std::array<std::size_t, Dim> cells_{};  // cells along each axis

@@ -63,7 +63,8 @@ template <int Dim>
 void check_verlet_updates(std::uint32_t seed) {
   // Particles drift a little every step; the list with a skin rebuilds its candidates only now
   // and then, yet each update must give exactly the in-support list a fresh search gives (same
-  // neighbours, ascending, with F for material and W for boundary particles).
+  // neighbours, ascending, with F for material and W for boundary particles; the boundary
+  // neighbours from wall_begin on; the kernel sum Σ m_b W_ab of the summation density).
   std::mt19937 rng(seed);
   const double dx = 0.01, h = 1.2 * dx;
   const Kernel kernel(KernelType::cubic_spline, h, Dim);
@@ -72,6 +73,8 @@ void check_verlet_updates(std::uint32_t seed) {
   std::vector<Vec<Dim>> x(n);
   for (auto& p : x)
     for (int k = 0; k < Dim; ++k) p[k] = u(rng) * (Dim == 2 ? 0.25 : 0.1);
+  std::vector<double> mass(n);
+  for (auto& m : mass) m = 1.0 + u(rng);
   NeighbourList<Dim> list;
   list.set_skin(0.1 * kernel.support());
   list.build(x, n_material, kernel);
@@ -80,19 +83,23 @@ void check_verlet_updates(std::uint32_t seed) {
   for (int step = 0; step < 60; ++step) {
     for (std::size_t i = 0; i < n_material; ++i)  // only the material moves, as in a run
       for (int k = 0; k < Dim; ++k) x[i][k] += 0.004 * kernel.support() * jitter(rng);
-    rebuilds += list.update(x, n_material, kernel) ? 1 : 0;
+    rebuilds += list.update(x, n_material, kernel, false, &mass) ? 1 : 0;
     for (std::size_t i = 0; i < n; ++i) {
       const auto expected = brute<Dim>(x, n_material, i, r2);
       std::vector<std::uint32_t> found;
+      double mass_sum = mass[i] * kernel.W(0.0);
       for (auto q = list.begin(i); q < list.end(i); ++q) {
         const auto j = list.j(q);
         found.push_back(j);
         const double r = (x[i] - x[j]).norm();
         if (i < n_material) REQUIRE(list.F(q) == kernel.gradient_factor(r));
         else REQUIRE(list.W(q) == kernel.W(r));
+        REQUIRE((q < list.wall_begin(i)) == (j < n_material));
+        mass_sum += mass[j] * kernel.W(r);
       }
       INFO("step " << step << ", particle " << i);
       REQUIRE(found == expected);
+      if (i < n_material) REQUIRE(list.mass_sum(i) == mass_sum);
     }
   }
   // 60 steps of up to 0.4 % of the support each: the skin (10 %) is used up after ~12 steps of a
