@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "core/error.hpp"
 
@@ -161,22 +162,28 @@ void NeighbourList<Dim>::refresh(const std::vector<V>& x, const Kernel& kernel, 
     wall_begin_[i] = offset_[i] + material;
     return p - offset_[i];
   };
+  // The kernel's type as a template argument: chosen once, not per pair.
+  auto rows = [&](auto type) {
+    constexpr KernelType T = decltype(type)::value;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (i >= first_W) {
-      pairs += filter(i, [&](std::uint32_t, double r) { return kernel.W(r); });
-    } else if (mass && i < n_material) {
-      const std::vector<double>& m = *mass;
-      double sum = m[i] * W0;
-      pairs += filter(i, [&](std::uint32_t jj, double r) {
-        sum += m[jj] * kernel.W(r);
-        return kernel.gradient_factor(r);
-      });
-      mass_sum_[i] = sum;
-    } else {
-      pairs += filter(i, [&](std::uint32_t, double r) { return kernel.gradient_factor(r); });
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i >= first_W) {
+        pairs += filter(i, [&](std::uint32_t, double r) { return kernel.template W<T>(r); });
+      } else if (mass && i < n_material) {
+        const std::vector<double>& m = *mass;
+        double sum = m[i] * W0;
+        pairs += filter(i, [&](std::uint32_t jj, double r) {
+          sum += m[jj] * kernel.template W<T>(r);
+          return kernel.template gradient_factor<T>(r);
+        });
+        mass_sum_[i] = sum;
+      } else {
+        pairs += filter(i, [&](std::uint32_t, double r) { return kernel.template gradient_factor<T>(r); });
+      }
     }
-  }
+  };
+  if (kernel.type() == KernelType::cubic_spline) rows(std::integral_constant<KernelType, KernelType::cubic_spline>{});
+  else rows(std::integral_constant<KernelType, KernelType::wendland_c2>{});
   pairs_ = pairs;
 }
 
