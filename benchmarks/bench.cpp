@@ -23,6 +23,7 @@
 
 #include "case/case.hpp"
 #include "io/vtu_writer.hpp"
+#include "solver/schedule.hpp"
 #include "solver/solver.hpp"
 
 #ifndef GRANSPH_SOURCE_DIR
@@ -60,6 +61,16 @@ struct ChildArgs {
   double spacing = 0.002, warmup_time = 0.0;
   long steps = 100, warmup = 10;
   int threads = 1;
+  bool time_to_solution = false;
+};
+
+// The time-to-solution row: SPHinXsys's own 2D granular column collapse (its test case
+// test_2d_column_collapse: ρ 2040 kg/m³, E 5.84 MPa, ν 0.3, φ 21.9°, a 0.2 m × 0.1 m column at
+// Δx = 2 mm, 5 000 particles) run with gransph's defaults otherwise to t = 0.8 s, no output.
+const Overrides time_to_solution_case = {
+    {"material.density", "2040"},       {"material.youngs_modulus", "5.84e6"},
+    {"material.poisson_ratio", "0.3"},  {"material.friction_angle", "21.9"},
+    {"numerics.particle_spacing", "0.002"}, {"case.end_time", "0.8"},
 };
 
 // The timed steps, out of line so callgrind can collect only them
@@ -141,6 +152,38 @@ int run_child(const ChildArgs& a) {
   return 0;
 }
 
+// The whole run to end_time, stepping as `gransph run` does (onto end_time exactly), without
+// writing anything.
+int run_time_to_solution(const ChildArgs& a) {
+  omp_set_num_threads(a.threads);
+  const Case c = load_case(a.case_file, time_to_solution_case);
+  const double w0 = omp_get_wtime();
+  Solver<2> s(c);
+  ScheduleSettings settings = schedule_settings(c);
+  settings.output_interval = c.end_time, settings.checkpoint_interval = 0.0, settings.stop_at_rest = false;
+  const Schedule schedule(settings);
+  while (!schedule.output_due(s.time())) s.step(schedule.step(s.time(), s.stable_dt()));
+  const double wall = omp_get_wtime() - w0;
+  const Particles<2>& p = s.particles();
+  double front = 0.0;  // the front's position: the largest x of the material
+  for (std::size_t a = 0; a < p.n_material; ++a) front = std::max(front, p.x[a].x());
+  json j;
+  j["label"] = "time to solution";
+  j["overrides"] = json::object();
+  for (const auto& [k, v] : time_to_solution_case) j["overrides"][k] = v;
+  j["threads"] = a.threads;
+  j["material_particles"] = p.n_material;
+  j["boundary_particles"] = p.n_boundary();
+  j["end_time"] = s.time();
+  j["steps"] = s.steps();
+  j["mean_dt"] = s.time() / static_cast<double>(s.steps());
+  j["wall_seconds"] = wall;  // solver construction included
+  j["particle_steps_per_second"] = static_cast<double>(p.n_material) * s.steps() / wall;
+  j["front_x"] = front;
+  std::cout << j.dump() << std::endl;
+  return 0;
+}
+
 struct Size {
   double spacing;
   long steps;
@@ -183,13 +226,16 @@ json run_one(const std::string& exe, const std::string& case_file, const Size& s
 void usage() {
   std::puts(
       "gransph_bench [--quick] [--case FILE] [--out FILE] [--sizes S1,S2,...] [--steps N1,N2,...]\n"
-      "              [--threads T1,T2,...] [--no-flowing] [--3d]\n"
+      "              [--threads T1,T2,...] [--no-flowing] [--3d] [--time-to-solution]\n"
       "  Column collapse (Bui et al. 2008) at particle spacings 0.002, 0.001, 0.0005, 0.00025 m\n"
       "  (about 5k, 20k, 80k, 320k material particles) with 1 and 2 threads, plus the 5k case timed\n"
       "  from a flowing state (t = 0.1 s). Writes a table to stdout and JSON to --out\n"
       "  (default benchmarks/results.json in the source tree). --quick: a smoke run, seconds.\n"
       "  --3d: instead, the column in 3D between free-slip side walls: 50k, 200k and 1M material\n"
-      "  particles (depth 0.02 m and 0.08 m at 2 mm, 0.05 m at 1 mm).");
+      "  particles (depth 0.02 m and 0.08 m at 2 mm, 0.05 m at 1 mm).\n"
+      "  --time-to-solution: instead, SPHinXsys's 2D column collapse case (rho 2040, E 5.84 MPa, nu 0.3,\n"
+      "  phi 21.9 deg, dx 2 mm, 5k particles) to t = 0.8 s with 2 threads (--threads), no output: steps,\n"
+      "  mean time step and wall seconds (a few minutes).");
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -220,6 +266,7 @@ int main(int argc, char** argv) {
       else if (a == "--quick") quick = true;
       else if (a == "--no-flowing") flowing = false;
       else if (a == "--3d") three_d = true;
+      else if (a == "--time-to-solution") child.time_to_solution = true;
       else if (a == "--dimension") child.dimension = std::stoi(next());
       else if (a == "--depth") child.depth = std::stod(next());
       else if (a == "--case") child.case_file = next();
@@ -239,7 +286,30 @@ int main(int argc, char** argv) {
         throw std::runtime_error("unknown argument " + a + " (see --help)");
       }
     }
+    if (is_child && child.time_to_solution) return run_time_to_solution(child);
     if (is_child) return child.dimension == 3 ? run_child<3>(child) : run_child<2>(child);
+    if (child.time_to_solution) {
+      const int t = threads_arg.empty() ? 2 : std::stoi(threads_arg.front());
+      const std::string cmd =
+          fmt::format("'{}' --child --time-to-solution --case '{}' --threads {}", self_exe(), child.case_file, t);
+      FILE* f = ::popen(cmd.c_str(), "r");
+      if (!f) throw std::runtime_error("cannot start " + cmd);
+      std::string text;
+      char buf[4096];
+      while (std::fgets(buf, sizeof buf, f)) text += buf;
+      if (::pclose(f) != 0) throw std::runtime_error("time-to-solution run failed: " + cmd);
+      const json r = json::parse(text);
+      std::printf("time to solution: %zu material particles, %d threads, t = %.3g s in %ld steps (mean dt %.3g s): "
+                  "%.1f s wall, %.3g p-steps/s, front at x = %.4f m\n",
+                  r["material_particles"].get<std::size_t>(), t, r["end_time"].get<double>(), r["steps"].get<long>(),
+                  r["mean_dt"].get<double>(), r["wall_seconds"].get<double>(),
+                  r["particle_steps_per_second"].get<double>(), r["front_x"].get<double>());
+      if (out == std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json")
+        out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results_time_to_solution.json";
+      std::ofstream(out) << r.dump(2) << "\n";
+      std::printf("wrote %s\n", out.c_str());
+      return finite_tree(r) ? 0 : 1;
+    }
 
     std::vector<Size> sizes;
     long warmup = 20;
