@@ -51,7 +51,7 @@ ls -a "$work/run" "$work/run/frames" "$work/run/slip" 2>/dev/null | grep -q '\.t
 # Slip surfaces: extracted at the end of a 2D run unless case.slip_surfaces = false; gransph slip
 # names a folder it cannot use. Not in a build without the renderer's library (GRANSPH_RENDER=OFF,
 # the sanitizer build), which has no `gransph slip`.
-if "$gransph" slip --help > /dev/null 2>&1; then
+if "$gransph" --help 2>/dev/null | grep -q "^  slip "; then
   for f in simple_shear_slip.pvd slip/simple_shear_slip_000000.vtp slip/simple_shear_slip_000000.csv; do
     [ -s "$work/run/$f" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: missing $f"; }
   done
