@@ -18,6 +18,7 @@ add_library(gransph_render STATIC
   src/frame_data.cpp
   src/image_check.cpp
   src/options.cpp
+  src/outline.cpp
   src/osmesa_context.cpp
   src/png_file.cpp
   src/pvd.cpp

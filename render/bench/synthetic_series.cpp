@@ -59,11 +59,15 @@ void write_vtu(const fs::path& path, const Particles& p, double time, std::optio
   pd->AddArray(speed);
   pd->AddArray(strain);
   pd->AddArray(array("stress", 6, n));
-  pd->AddArray(array("pressure", 1, n));
-  auto density = array("density", 1, n);
-  density->Fill(1500.0);
-  pd->AddArray(density);
-  pd->AddArray(array("eta", 1, n));
+  // Per particle where given, else 0 Pa, 1500 kg/m^3, 0 Pa s.
+  auto scalar = [&](const char* name, const std::vector<double>& values, double otherwise) {
+    auto a = array(name, 1, n);
+    for (vtkIdType i = 0; i < n; ++i) a->SetValue(i, values.empty() ? otherwise : values[static_cast<size_t>(i)]);
+    pd->AddArray(a);
+  };
+  scalar("pressure", p.pressure, 0.0);
+  scalar("density", p.density, 1500.0);
+  scalar("eta", p.eta, 0.0);
   auto displacement = array("displacement", 3, n);
   if (!p.displacement.empty())
     for (vtkIdType i = 0; i < n; ++i) displacement->SetTuple(i, p.displacement[static_cast<size_t>(i)].data());
@@ -78,6 +82,11 @@ void write_vtu(const fs::path& path, const Particles& p, double time, std::optio
     auto s = array("particle_spacing", 1, 1);
     s->SetValue(0, *spacing);
     grid->GetFieldData()->AddArray(s);
+  }
+  if (p.inclination) {
+    auto a = array("inclination", 1, 1);
+    a->SetValue(0, *p.inclination);
+    grid->GetFieldData()->AddArray(a);
   }
   if (p.dimension) {
     auto d = array("dimension", 1, 1);

@@ -17,6 +17,8 @@ struct Particles {
 
   std::optional<double> dimension;  // written as field data `dimension` if set (3D frames: 3)
   std::vector<std::array<double, 3>> displacement;  // per particle if not empty; else zero
+  std::vector<double> pressure, density, eta;        // per particle if not empty; else 0, 1500, 0
+  std::optional<double> inclination;  // written as field data `inclination` [deg] if set
 
   void add(double px, double py, int k, double strain, double v) { add(px, py, 0.0, k, strain, v); }
   void add(double px, double py, double pz, int k, double strain, double v) {

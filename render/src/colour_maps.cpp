@@ -10,17 +10,34 @@ namespace {
 
 using Anchors = std::array<unsigned, 9>;  // 0xRRGGBB at t = 0, 1/8, ..., 1
 
-// Nine equally spaced samples of matplotlib's viridis and plasma (CC0); interpolated in CIELAB,
-// which keeps the maps' perceptual uniformity between samples.
+// Nine equally spaced samples of matplotlib's viridis, plasma, inferno, magma and cividis (CC0);
+// interpolated in CIELAB, which keeps the maps' perceptual uniformity between samples.
 constexpr Anchors viridis = {0x440154, 0x472D7B, 0x3B528B, 0x2C728E, 0x21908C,
                              0x27AD81, 0x5DC863, 0xAADC32, 0xFDE725};
 constexpr Anchors plasma = {0x0D0887, 0x4C02A1, 0x7E03A8, 0xA92395, 0xCC4678,
                             0xE56B5D, 0xF89441, 0xFDC328, 0xF0F921};
+constexpr Anchors inferno = {0x000004, 0x1F0C48, 0x550F6D, 0x88226A, 0xBA3655,
+                             0xE35933, 0xF98E09, 0xF8C932, 0xFCFFA4};
+constexpr Anchors magma = {0x000004, 0x1C1044, 0x4F127B, 0x812581, 0xB5367A,
+                           0xE55064, 0xFB8761, 0xFEC287, 0xFCFDBF};
+constexpr Anchors cividis = {0x00224E, 0x123570, 0x3B496C, 0x575D6D, 0x707173,
+                             0x8A8678, 0xA59C74, 0xC3B369, 0xFEE838};
+
+const Anchors& anchors_of(ColourMap map) {
+  switch (map) {
+    case ColourMap::viridis: return viridis;
+    case ColourMap::plasma: return plasma;
+    case ColourMap::inferno: return inferno;
+    case ColourMap::magma: return magma;
+    case ColourMap::cividis: return cividis;
+  }
+  return viridis;
+}
 
 }  // namespace
 
 vtkSmartPointer<vtkLookupTable> make_lookup_table(ColourMap map, double min, double max, bool log) {
-  const Anchors& anchors = map == ColourMap::viridis ? viridis : plasma;
+  const Anchors& anchors = anchors_of(map);
   vtkNew<vtkColorTransferFunction> ctf;
   ctf->SetColorSpaceToLab();
   for (size_t i = 0; i < anchors.size(); ++i) {

@@ -63,6 +63,11 @@ double median_nn_distance(vtkPoints* points) {
   return d[d.size() / 2];
 }
 
+double vector_norm(vtkDataArray* a, vtkIdType i) {
+  const double x = a->GetComponent(i, 0), y = a->GetComponent(i, 1), z = a->GetComponent(i, 2);
+  return std::sqrt(x * x + y * y + z * z);
+}
+
 }  // namespace
 
 FrameData read_frame(const fs::path& vtu, const std::vector<std::string>& fields) {
@@ -96,8 +101,9 @@ FrameData read_frame(const fs::path& vtu, const std::vector<std::string>& fields
     if (!arr) fail(vtu, fmt::format("no point array '{}'", a));
     if (arr->GetNumberOfTuples() != n)
       fail(vtu, fmt::format("point array '{}' has {} values for {} points", a, arr->GetNumberOfTuples(), n));
-    if (arr->GetNumberOfComponents() != 1)
-      fail(vtu, fmt::format("point array '{}' has {} components, expected 1", a, arr->GetNumberOfComponents()));
+    const int want = a == "displacement" ? 3 : 1;  // displacement: drawn as its magnitude
+    if (arr->GetNumberOfComponents() != want)
+      fail(vtu, fmt::format("point array '{}' has {} components, expected {}", a, arr->GetNumberOfComponents(), want));
     return arr;
   };
 
@@ -105,6 +111,7 @@ FrameData read_frame(const fs::path& vtu, const std::vector<std::string>& fields
   frame.time = field_scalar(grid->GetFieldData(), "TimeValue");
   frame.particle_spacing = field_scalar(grid->GetFieldData(), "particle_spacing");
   frame.dimension = field_scalar(grid->GetFieldData(), "dimension");
+  frame.inclination = field_scalar(grid->GetFieldData(), "inclination");
   vtkDataArray* kind = n > 0 ? array("kind") : pd->GetArray("kind");
   std::vector<vtkDataArray*> in;
   for (const auto& f : fields) in.push_back(n > 0 ? array(f) : nullptr);
@@ -124,11 +131,12 @@ FrameData read_frame(const fs::path& vtu, const std::vector<std::string>& fields
     a->SetNumberOfTuples(n_material);
     frame.fields[f] = a;
     frame.field_max[f] = 0;
+    frame.field_min[f] = 0;
     out.push_back(a);
   }
-  std::vector<double> max(fields.size(), -INFINITY);
+  std::vector<double> max(fields.size(), -INFINITY), min(fields.size(), INFINITY);
 
-  // One pass: split by kind, copy the fields, track bounds and maxima.
+  // One pass: split by kind, copy the fields, track bounds and extremes.
   vtkPoints* points = grid->GetPoints();
   vtkIdType m = 0, b = 0;
   auto& bb = frame.bounds;
@@ -149,14 +157,14 @@ FrameData read_frame(const fs::path& vtu, const std::vector<std::string>& fields
     }
     frame.material->SetPoint(m, x[0], x[1], x[2]);
     for (size_t k = 0; k < in.size(); ++k) {
-      const double v = in[k]->GetComponent(i, 0);
+      const double v = in[k]->GetNumberOfComponents() == 3 ? vector_norm(in[k], i) : in[k]->GetComponent(i, 0);
       out[k]->SetValue(m, static_cast<float>(v));
-      if (std::isfinite(v)) max[k] = std::max(max[k], v);
+      if (std::isfinite(v)) max[k] = std::max(max[k], v), min[k] = std::min(min[k], v);
     }
     ++m;
   }
   for (size_t k = 0; k < fields.size(); ++k)
-    if (std::isfinite(max[k])) frame.field_max[fields[k]] = max[k];
+    if (std::isfinite(max[k])) frame.field_max[fields[k]] = max[k], frame.field_min[fields[k]] = min[k];
   return frame;
 }
 

@@ -19,10 +19,12 @@ struct FrameData {
   std::optional<double> time;              // field data TimeValue [s]
   std::optional<double> particle_spacing;  // field data particle_spacing [m], if written
   std::optional<double> dimension;         // field data dimension (3 in 3D frames), if written
+  std::optional<double> inclination;       // field data inclination: the bed frame's angle [deg], if written
   vtkSmartPointer<vtkPoints> material;     // kind 0
   vtkSmartPointer<vtkPoints> boundary;     // kind 1 (and any other non-zero kind)
   std::map<std::string, vtkSmartPointer<vtkFloatArray>> fields;  // on material points, by name
   std::map<std::string, double> field_max;                      // over material points
+  std::map<std::string, double> field_min;                      // over material points
   std::array<double, 4> bounds{1, -1, 1, -1};  // xmin xmax ymin ymax of all particles; empty if min > max
   std::array<double, 2> z_bounds{1, -1};       // zmin zmax of all particles; empty if min > max
 
@@ -34,7 +36,8 @@ struct FrameData {
   }
 };
 
-// Reads `vtu` (positions with their z), keeping the scalar point arrays `fields` (each must exist with one component).
+// Reads `vtu` (positions with their z), keeping the scalar point arrays `fields` (each must exist
+// with one component; "displacement" has three and is kept as its magnitude).
 // Throws std::runtime_error naming the file on a missing or unreadable file or missing array.
 FrameData read_frame(const std::filesystem::path& vtu, const std::vector<std::string>& fields);
 

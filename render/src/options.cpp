@@ -10,7 +10,7 @@
 namespace gransph::render {
 namespace {
 
-const std::vector<std::string> all_fields{"plastic_strain", "speed"};
+const std::vector<std::string> all_fields{"plastic_strain", "speed", "pressure", "density", "displacement", "eta"};
 
 // Whole-string number parse; nullopt on anything else.
 std::optional<double> parse_double(const std::string& s) {
@@ -45,8 +45,9 @@ void add_options(CLI::App& cmd, Options& opts) {
                  opts.fields.push_back(a);
            }
          },
-         "Field(s) to colour by: plastic_strain, speed or all (default all; repeatable)")
-      ->check(CLI::IsMember({"plastic_strain", "speed", "all"}))
+         "Field(s) to colour by: plastic_strain, speed, pressure, density, displacement (its magnitude), "
+         "eta (the diffusive term's coefficient) or all (default plastic_strain and speed; repeatable)")
+      ->check(CLI::IsMember({"plastic_strain", "speed", "pressure", "density", "displacement", "eta", "all"}))
       ->type_name("FIELD");
 
   cmd.add_option_function<std::string>(
@@ -81,7 +82,7 @@ void add_options(CLI::App& cmd, Options& opts) {
       ->type_name("MIN:MAX");
 
   cmd.add_flag("--log", opts.log,
-               "Log colour scale for plastic strain (lower end: --range MIN, else max/1000)");
+               "Log colour scale for plastic strain and eta (lower end: --range MIN, else max/1000)");
 
   cmd.add_option("--every", opts.every, "Render every N-th frame of the pvd (default 1)")
       ->check(CLI::PositiveNumber)
@@ -109,6 +110,15 @@ void add_options(CLI::App& cmd, Options& opts) {
   cmd.add_flag("--slip", opts.slip,
                "2D runs: draw the slip surfaces (OUTDIR/<case>_slip.pvd, extracted first if absent) over the particles: "
                "the plastic-strain iso-line in red, the dead zone's boundary in black");
+
+  cmd.add_flag("--outline", opts.outline,
+               "2D runs: draw the initial column's outline (the first frame's free surface), dashed, over every frame");
+
+  cmd.add_option("--beside", opts.beside,
+                 "2D runs: draw a second run's folder to the right, frame by frame at the nearest time, at one scale "
+                 "and under one colour bar (into OUTDIR/png/<field>_beside_<OUTDIR2's name>/; --size is the whole picture)")
+      ->check(CLI::ExistingDirectory)
+      ->type_name("OUTDIR2");
 
   cmd.add_flag("--mp4", opts.mp4,
                "Also join each field's PNGs into OUTDIR/png/<case>_<field>.mp4 (needs ffmpeg on PATH)");

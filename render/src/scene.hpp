@@ -56,11 +56,21 @@ inline constexpr std::array<double, 3> boundary_rgb{0.62, 0.62, 0.62};
 inline constexpr std::array<double, 3> slip_plastic_rgb{0.93, 0.0, 0.0};
 inline constexpr std::array<double, 3> slip_dead_zone_rgb{0.0, 0.0, 0.0};
 
+// The outline of the initial column (--outline): dark grey and dashed, over the material.
+inline constexpr std::array<double, 3> outline_rgb{0.15, 0.15, 0.15};
+
+// A scale bar's length: the largest 1, 2 or 5 × 10^k metres not above `at_most` metres.
+double scale_bar_length(double at_most);
+// Its label: "0.05 m", "2 mm", "1 m".
+std::string scale_bar_label(double metres);
+
 class Scene {
  public:
   // disc_radius in world units (at least ~1 px is enforced). Throws std::runtime_error if the
-  // OpenGL context cannot be made.
-  Scene(const View2D& view, double disc_radius, const std::vector<FieldStyle>& fields);
+  // OpenGL context cannot be made. `panels` > 1: that many views side by side (--beside), each
+  // `view.width` wide and framed by `view`, under one title and one colour bar; the picture is
+  // panels × view.width wide. 2D scenes carry a scale bar in metres (bottom left).
+  Scene(const View2D& view, double disc_radius, const std::vector<FieldStyle>& fields, int panels = 1);
   // A 3D scene for particles of spacing `spacing`: without `clip`, the material as lit spheres
   // over a faint, translucent boundary; with `clip`, the material at AXIS <= VALUE as flat discs
   // (the layer within cut_layer_spacings of the plane in full colour, the rest faded) and the
@@ -71,13 +81,21 @@ class Scene {
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
 
-  void set_frame(const FrameData& frame);
+  void set_frame(const FrameData& frame, int panel = 0);
   // 2D scenes: the slip surfaces drawn over the particles (polylines in the world frame with the
   // cell array kind: 0 the plastic-strain iso-line, red; 1 the dead zone's boundary, black);
   // null or empty: none.
-  void set_slip(vtkPolyData* lines);
-  // 2D scenes: a line under the title saying what the slip lines are.
+  void set_slip(vtkPolyData* lines, int panel = 0);
+  // 2D scenes: a line under the title saying what the slip lines are (one-panel scenes).
   void set_slip_legend(const std::string& legend);
+  // 2D scenes: the initial column's outline (world-frame polylines), drawn dashed; null: none.
+  void set_outline(vtkPolyData* lines, int panel = 0);
+  // 2D scenes: the bed's frame (arrows s down the bed's first segment, n normal to it, over the
+  // horizontal) for a frame inclined `degrees`, captioned `caption`, in the colour-bar band:
+  // bottom right (the last panel's), or left of the colour bar (other panels').
+  void set_bed_frame(double degrees, const std::string& caption, int panel = 0);
+  // Side-by-side scenes: the line naming the run over `panel`.
+  void set_panel_label(const std::string& label, int panel);
   // Draws field `field` (index into the constructor's list) with the given title line and
   // returns the RGB picture (owned by the scene, valid until the next call).
   vtkImageData* render(size_t field, const std::string& title);

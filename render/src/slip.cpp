@@ -31,7 +31,9 @@ std::pair<long, long> edge_nodes(const Grid& g, long e) {
 
 }  // namespace
 
-const char* kind_name(LineKind k) { return k == LineKind::plastic_strain ? "plastic_strain" : "dead_zone"; }
+const char* kind_name(LineKind k) {
+  return k == LineKind::plastic_strain ? "plastic_strain" : k == LineKind::dead_zone ? "dead_zone" : "outline";
+}
 
 Grid interpolate(const Particles& p) {
   Grid g;
@@ -103,7 +105,8 @@ std::vector<Polyline> iso_lines(const Grid& g, const std::vector<double>& field,
   std::vector<std::pair<long, long>> segments;
   for (int j = 0; j + 1 < g.ny; ++j)
     for (int i = 0; i + 1 < g.nx; ++i) {
-      if (!g.inside(i, j) || !g.inside(i + 1, j) || !g.inside(i + 1, j + 1) || !g.inside(i, j + 1)) continue;
+      const bool material_cell = g.inside(i, j) && g.inside(i + 1, j) && g.inside(i + 1, j + 1) && g.inside(i, j + 1);
+      if (!material_cell && kind != LineKind::outline) continue;
       const long n0 = static_cast<long>(j) * g.nx + i;
       const double f[4] = {value(n0), value(n0 + 1), value(n0 + 1 + g.nx), value(n0 + g.nx)};
       int index = 0;
@@ -172,6 +175,8 @@ std::vector<Polyline> iso_lines(const Grid& g, const std::vector<double>& field,
   }
   return lines;
 }
+
+std::vector<Polyline> outline(const Grid& g) { return iso_lines(g, g.colour, 0.5, LineKind::outline); }
 
 Line fit_line(const std::vector<Point>& pts, const std::vector<int>* group) {
   if (pts.size() < 3) return {};

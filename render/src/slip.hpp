@@ -37,8 +37,8 @@ struct Grid {
 // The grid of step Δx/2 over the particles' extent plus the kernel's support 2h.
 Grid interpolate(const Particles& p);
 
-enum class LineKind { plastic_strain = 0, dead_zone = 1 };
-const char* kind_name(LineKind k);  // "plastic_strain" | "dead_zone"
+enum class LineKind { plastic_strain = 0, dead_zone = 1, outline = 2 };
+const char* kind_name(LineKind k);  // "plastic_strain" | "dead_zone" | "outline"
 
 struct Polyline {
   LineKind kind;
@@ -50,6 +50,10 @@ struct Polyline {
 // the grid edge of each point (for telling which side of the line a point belongs to).
 std::vector<Polyline> iso_lines(const Grid& g, const std::vector<double>& field, double level, LineKind kind,
                                 std::vector<std::vector<long>>* edges = nullptr);
+
+// The material's outline: the colour function's ½ iso-line (the free surface of the SPH
+// continuum, Δx/2 beyond the outermost particles of a lattice), over every cell of the grid.
+std::vector<Polyline> outline(const Grid& g);
 
 // The failure plane in a frame where the plastic band crosses the column.
 struct Plane {

@@ -42,7 +42,12 @@ TEST_CASE("render flags parse into Options", "[render][options]") {
   CHECK(o.log);
   CHECK(o.every == 3);
   CHECK(o.mp4);
-  CHECK(parse({dir, "--field", "all"}).fields == std::vector<std::string>{"plastic_strain", "speed"});
+  CHECK(parse({dir, "--field", "all"}).fields ==
+        std::vector<std::string>{"plastic_strain", "speed", "pressure", "density", "displacement", "eta"});
+  CHECK(parse({dir, "--field", "eta", "--field", "pressure"}).fields == std::vector<std::string>{"eta", "pressure"});
+  const Options extras = parse({dir, "--outline", "--beside", dir});
+  CHECK(extras.outline);
+  CHECK(extras.beside == dir);
 }
 
 TEST_CASE("bad render flags are refused with a clear message", "[render][options]") {
@@ -50,7 +55,8 @@ TEST_CASE("bad render flags are refused with a clear message", "[render][options
   const std::string dir = tmp.path.string();
   CHECK_THROWS_AS(parse({}), CLI::RequiredError);
   CHECK_THROWS_AS(parse({(tmp.path / "nope").string()}), CLI::ValidationError);
-  CHECK_THROWS_AS(parse({dir, "--field", "pressure"}), CLI::ValidationError);
+  CHECK_THROWS_AS(parse({dir, "--field", "stress"}), CLI::ValidationError);
+  CHECK_THROWS_AS(parse({dir, "--beside", (tmp.path / "nope").string()}), CLI::ValidationError);
   CHECK_THROWS_WITH(parse({dir, "--size", "640by360"}), Catch::Contains("WIDTHxHEIGHT"));
   CHECK_THROWS_WITH(parse({dir, "--size", "10x10"}), Catch::Contains("outside"));
   CHECK_THROWS_WITH(parse({dir, "--range", "2"}), Catch::Contains("MIN:MAX"));

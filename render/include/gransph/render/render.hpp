@@ -9,6 +9,11 @@
 //         (<cut> e.g. clip_z0.05), named <case>_<field>_<cut>_NNNNNN.png.
 //         --slip (2D): the slip surfaces of `gransph slip` drawn over the particles, in
 //         OUTDIR/png/<field>_slip/<case>_<field>_slip_NNNNNN.png (extracted first if absent).
+//         --outline (2D): the initial column's outline, dashed, over every frame.
+//         --beside OUTDIR2 (2D): OUTDIR2's run to the right of OUTDIR's, frame by frame (nearest
+//         time), at one scale under one colour bar, in OUTDIR/png/<field>_beside_<run2>/
+//         (<run2> = OUTDIR2's folder name), named <case>_<field>_beside_<run2>_NNNNNN.png.
+//         2D pictures carry a scale bar in metres and the bed's frame (s along, n normal).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -37,12 +42,14 @@ struct Options {
   bool mp4 = false;                     // --mp4
   std::optional<Clip> clip;             // --clip AXIS=VALUE (3D runs only)
   bool slip = false;                    // --slip: the slip surfaces (OUTDIR/<case>_slip.pvd) over the particles (2D)
+  bool outline = false;                 // --outline: the initial column's outline, dashed (2D)
+  std::string beside;                   // --beside OUTDIR2: a second run drawn to the right (2D)
   bool quiet = false;
 };
 
 // Register the render flags on a CLI11 (sub)command: positional OUTDIR,
-// --field plastic_strain|speed|all, --size WxH, --range MIN:MAX, --log, --every N, --mp4,
-// --clip AXIS=VALUE, --slip.
+// --field plastic_strain|speed|pressure|density|displacement|eta|all, --size WxH, --range MIN:MAX,
+// --log, --every N, --mp4, --clip AXIS=VALUE, --slip, --outline, --beside OUTDIR2.
 // Values are validated as they are parsed (CLI::ValidationError with a clear message).
 void add_options(CLI::App& cmd, Options& opts);
 
