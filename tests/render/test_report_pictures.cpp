@@ -115,7 +115,7 @@ TEST_CASE("the initial outline is the colour function's free surface: a block's 
   }
 }
 
-TEST_CASE("--field pressure, density, displacement and eta colour the particles by their values",
+TEST_CASE("the fields pressure, density, displacement and eta (--field) colour the particles by their values",
           "[render][report_pictures]") {
   REQUIRE(display_unset);
   TempDir tmp;
@@ -197,7 +197,7 @@ TEST_CASE("2D pictures carry a scale bar, the bed's frame when the frame has it,
   }
 }
 
-TEST_CASE("--beside draws a second run to the right, at one scale and under one colour bar",
+TEST_CASE("a second run (--beside) is drawn to the right, at one scale and under one colour bar",
           "[render][report_pictures]") {
   REQUIRE(display_unset);
   TempDir tmp;
