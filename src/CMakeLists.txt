@@ -21,6 +21,7 @@ add_library(gransph_solver STATIC
   io/output_folder.cpp
   io/frame_output.cpp
   io/run_record.cpp
+  io/paraview_script.cpp
 )
 target_include_directories(gransph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gransph_solver

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "io/frame_output.hpp"
 #include "io/output_folder.hpp"
+#include "io/paraview_script.hpp"
 #include "io/run_record.hpp"
 #include "solver/interrupts.hpp"
 #include "solver/restart.hpp"
@@ -173,6 +174,9 @@ RunResult run(const Case& c, const RunOptions& options) {
   result.out_dir = options.out_dir.empty() ? fs::path("output") / c.name : options.out_dir;
   const fs::path dir = result.out_dir;
   std::optional<RestartPoint<Dim>> restart = open_output<Dim>(c, options, dir);
+  // As the run starts, before the solver is built, so that a failed or interrupted run has it too;
+  // a restart keeps it as it is (the user may have edited it).
+  if (!restart || !fs::exists(paraview_script_path(dir, c.name))) write_paraview_script(c, dir);
   const WallClock wall(restart ? restart->ck.wall_seconds : 0.0);
 
   Solver<Dim> solver(c);

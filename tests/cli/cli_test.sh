@@ -42,10 +42,15 @@ expect "3D without depth" 2 "\[column\] depth: missing; required when case.dimen
 expect "short run" 0 "completed" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --set case.end_time=0.0004
 expect "no clobber" 2 "holds the output of an earlier run; use --overwrite to replace it" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --quiet
 expect "overwrite" 0 "" -- "$gransph" run "$src/cases/simple_shear.toml" --out "$work/run" --quiet --overwrite --set case.end_time=0.0004
-for f in simple_shear.pvd frames/simple_shear_000000.vtu frames/simple_shear_000002.vtu diagnostics.csv shear.csv run.json; do
+for f in simple_shear_paraview.py simple_shear.pvd frames/simple_shear_000000.vtu frames/simple_shear_000002.vtu diagnostics.csv shear.csv run.json; do
   [ -s "$work/run/$f" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: missing $f"; }
 done
 grep -q '"status": "completed"' "$work/run/run.json" && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: run.json status"; }
+# The ParaView script beside the run (run in pvpython by the `paraview` test): valid Python that
+# names the run and its spacing.
+pv=$work/run/simple_shear_paraview.py
+python3 -c 'import ast, sys; ast.parse(open(sys.argv[1], encoding="utf-8").read())' "$pv" && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: $pv is not valid Python"; }
+grep -q '^NAME = "simple_shear"' "$pv" && grep -q "^SPACING = 0.002  #" "$pv" && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: $pv: name or spacing"; }
 ls -a "$work/run" "$work/run/frames" "$work/run/slip" 2>/dev/null | grep -q '\.tmp' && { fails=$((fails + 1)); echo "FAILED: temporary files left"; } || passes=$((passes + 1))
 
 # Slip surfaces: extracted at the end of a 2D run unless case.slip_surfaces = false; gransph slip

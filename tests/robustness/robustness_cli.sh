@@ -52,7 +52,10 @@ interrupt_at_frame 2 "$work/int" INT; rc=$?
 grep -q '"status": "interrupted"' "$work/int/run.json" && pass || fail "run.json status after SIGINT"
 grep -qE "interrupted by SIGINT at t = .*--restart" "$work/int.log" && pass || fail "SIGINT message"
 ls "$work/int/frames" | grep -q '\.tmp' && fail "temporary files after SIGINT" || pass
+[ -s "$work/int/small_collapse_paraview.py" ] && pass || fail "no ParaView script after SIGINT"
+echo "# edited by the user" >> "$work/int/small_collapse_paraview.py"
 expect "restart after SIGINT" 0 "" -- run --restart "$work/int"
+[ "$(tail -1 "$work/int/small_collapse_paraview.py")" = "# edited by the user" ] && pass || fail "the restart rewrote the ParaView script"
 same_output "$work/full" "$work/int" && pass || fail "restarted run differs from the uninterrupted one"
 grep -q '"restarts": 1' "$work/int/run.json" && pass || fail "run.json restarts"
 expect "restart of a finished run" 2 "nothing to restart: the run in .* already finished" -- run --restart "$work/int"
