@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libvtk9-dev libosmesa6-dev
   catch2 libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   ffmpeg
+  xvfb  # an X server for the ParaView script's test (Debian's ParaView renders through X only)
   clang libclang-rt-14-dev
 )
 missing=()

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Set up (packages + build), then run the default test suite (everything but the long
-# validation runs, label `validation`). Extra arguments go to ctest.
+# Set up (packages + build), unpack Debian's ParaView for the `paraview` test
+# (scripts/fetch-pvpython.sh into build/pvpython, once: ~40 s; GRANSPH_NO_PVPYTHON=1 does not, and
+# the test skips without it), then run the default test suite (everything but the long validation
+# runs, label `validation`). Extra arguments go to ctest.
 #   scripts/test.sh --sanitize [ctest args]: instead, build build-asan (AddressSanitizer +
 #   UndefinedBehaviorSanitizer, no renderer; GRANSPH_ASAN_BUILD=DIR to build elsewhere) and run the
 #   unit (with cli) and robustness tests.
@@ -22,6 +24,10 @@ if [ "${1:-}" = "--sanitize" ]; then
   exit
 fi
 "$here/scripts/setup.sh"
+if [ -z "${GRANSPH_NO_PVPYTHON:-}" ]; then
+  "$here/scripts/fetch-pvpython.sh" "$here/build/pvpython" ||
+    echo "test: no pvpython; the paraview test will be skipped" >&2
+fi
 cd "$here/build"
 unset DISPLAY
 ctest --output-on-failure -LE validation "$@"
