@@ -6,7 +6,7 @@
 # unpacked beside them. Writes DIR/pvpython, a wrapper that sets LD_LIBRARY_PATH and PYTHONPATH.
 # Idempotent: a folder already unpacked is left as it is.
 # Debian's ParaView renders through X only (no OSMesa or EGL): off-screen it needs an X server,
-# Xvfb (Debian package xvfb, installed by scripts/setup.sh); tests/paraview/paraview_test.sh starts one.
+# Xvfb (Debian package xvfb, installed by scripts/setup.sh): scripts/pvpython-offscreen.sh starts one.
 # Usage: scripts/fetch-pvpython.sh [DIR]   (default: build/pvpython)
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)

@@ -3,28 +3,19 @@
 # its slip surfaces) and a tiny 3D one. Each script, run from another folder, must exit 0 and save a
 # screenshot that is a picture (coloured discs; in 2D the red slip iso-line too).
 # pvpython: $GRANSPH_PVPYTHON, else PVDIR/pvpython (unpacked by scripts/fetch-pvpython.sh, which
-# scripts/test.sh runs), else pvpython on PATH; none: skipped (exit 77). Debian's ParaView renders
-# through X only: without a DISPLAY the test starts its own Xvfb (none: skipped).
+# scripts/test.sh runs), else pvpython on PATH; run by scripts/pvpython-offscreen.sh, which starts
+# an Xvfb when there is no DISPLAY (Debian's ParaView renders through X only). No pvpython or no X
+# server: skipped (exit 77).
 # Usage: paraview_test.sh GRANSPH SOURCE_DIR PVDIR
 set -u
 gransph=$1 src=$2 pvdir=$3
-skip() { echo "SKIPPED: $*"; exit 77; }
-pvpython=${GRANSPH_PVPYTHON:-}
-[ -z "$pvpython" ] && [ -x "$pvdir/pvpython" ] && pvpython=$pvdir/pvpython
-[ -z "$pvpython" ] && pvpython=$(command -v pvpython)
-[ -n "$pvpython" ] || skip "no pvpython (scripts/fetch-pvpython.sh unpacks Debian's into $pvdir; or set GRANSPH_PVPYTHON)"
-
-work=$(mktemp -d)
-xvfb=
-trap '[ -n "$xvfb" ] && kill "$xvfb"; rm -rf "$work"' EXIT
-if [ -z "${DISPLAY:-}" ]; then
-  command -v Xvfb > /dev/null || skip "no DISPLAY and no Xvfb (Debian package xvfb; scripts/setup.sh installs it)"
-  mkfifo "$work/display"
-  Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3> "$work/display" 2> "$work/xvfb.log" &
-  xvfb=$!
-  read -r -t 30 number < "$work/display" || { cat "$work/xvfb.log"; echo "FAILED: Xvfb did not start"; exit 1; }
-  export DISPLAY=:$number
+if [ -z "${GRANSPH_PVPYTHON:-}" ] && [ -x "$pvdir/pvpython" ]; then export GRANSPH_PVPYTHON=$pvdir/pvpython; fi
+if [ -z "${GRANSPH_PVPYTHON:-}" ] && ! command -v pvpython > /dev/null; then
+  echo "SKIPPED: no pvpython (scripts/fetch-pvpython.sh unpacks Debian's into $pvdir; or set GRANSPH_PVPYTHON)"
+  exit 77
 fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
 
 fails=0
 fail() { fails=$((fails + 1)); echo "FAILED: $*"; }
@@ -36,10 +27,13 @@ run_and_view() {
   script=$(ls "$work/$name"/*_paraview.py) || { fail "$name: no script"; return; }
   mkdir -p "$work/elsewhere"
   if [ "$how" = arg ]; then
-    (cd "$work/elsewhere" && "$pvpython" --force-offscreen-rendering "$script" --screenshot "$png")
+    (cd "$work/elsewhere" && "$src/scripts/pvpython-offscreen.sh" "$script" --screenshot "$png")
   else
-    (cd "$work/elsewhere" && GRANSPH_PARAVIEW_SCREENSHOT=$png "$pvpython" --force-offscreen-rendering "$script")
-  fi > "$work/$name.pv.log" 2>&1 || { fail "$name: pvpython exit $?"; grep -v '^ *[0-9]* *0x' "$work/$name.pv.log" | tail -20; }
+    (cd "$work/elsewhere" && GRANSPH_PARAVIEW_SCREENSHOT=$png "$src/scripts/pvpython-offscreen.sh" "$script")
+  fi > "$work/$name.pv.log" 2>&1
+  local rc=$?
+  if [ $rc -eq 77 ]; then echo "SKIPPED: $(cat "$work/$name.pv.log")"; exit 77; fi
+  [ $rc -eq 0 ] || { fail "$name: pvpython exit $rc"; grep -v '^ *[0-9]* *0x' "$work/$name.pv.log" | tail -20; }
   [ -s "$png" ] || { fail "$name: no screenshot"; return; }
   local red=0
   ls "$work/$name"/*_slip.pvd > /dev/null 2>&1 && red=50
