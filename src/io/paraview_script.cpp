@@ -10,21 +10,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A Python string literal holding `s`.
-std::string python_string(const std::string& s) {
-  std::string q = "\"";
-  for (const char ch : s) {
-    if (ch == '\\' || ch == '"') q += '\\', q += ch;
-    else if (static_cast<unsigned char>(ch) < 0x20) q += fmt::format("\\x{:02x}", static_cast<unsigned char>(ch));
-    else q += ch;
-  }
-  return q + "\"";
-}
-
 // What the script does, the same for every run; the run's own numbers are in the header above it.
 constexpr const char* body = R"py(
-# Where the run's files are: beside this script (the folder it was written in, if __file__ is unset).
-HERE = os.path.dirname(os.path.abspath(__file__)) if "__file__" in globals() else RUN_FOLDER
+# Where the run's files are: beside this script (pvpython and the GUI's Run Script set __file__;
+# pasted into a Python shell, the current folder).
+HERE = os.path.dirname(os.path.abspath(__file__)) if "__file__" in globals() else os.getcwd()
 
 
 def screenshot_file():
@@ -156,8 +146,8 @@ fs::path paraview_script_path(const fs::path& dir, const std::string& case_name)
   return dir / (case_name + "_paraview.py");
 }
 
-std::string paraview_script(const Case& c, const fs::path& dir) {
-  const std::string script = paraview_script_path(dir, c.name).filename().string();
+std::string paraview_script(const Case& c) {
+  const std::string script = c.name + "_paraview.py";
   return fmt::format(
              R"py(# ParaView script for the gransph run "{0}", written by `gransph run` when the run started.
 #   pvpython {1}                     a window (needs a display)
@@ -171,18 +161,16 @@ import sys
 import paraview
 from paraview.simple import *
 
-NAME = {2}  # the case: NAME.pvd, frames/NAME_NNNNNN.vtu, NAME_slip.pvd
-SPACING = {3}  # numerics.particle_spacing [m]: the discs' radius is half of it
-DIMENSION = {4}  # case.dimension: 2 (the plane z = 0) or 3
-RUN_FOLDER = {5}  # where the run wrote this script
+NAME = "{0}"  # the case: NAME.pvd, frames/NAME_NNNNNN.vtu, NAME_slip.pvd
+SPACING = {2}  # numerics.particle_spacing [m]: the discs' radius is half of it
+DIMENSION = {3}  # case.dimension: 2 (the plane z = 0) or 3
 )py",
-             c.name, script, python_string(c.name), c.particle_spacing, c.dimension,
-             python_string(fs::absolute(dir).lexically_normal().string())) +
+             c.name, script, c.particle_spacing, c.dimension) +
          body;
 }
 
 void write_paraview_script(const Case& c, const fs::path& dir) {
-  write_file_atomically(paraview_script_path(dir, c.name), paraview_script(c, dir));
+  write_file_atomically(paraview_script_path(dir, c.name), paraview_script(c));
 }
 
 }  // namespace gransph

@@ -12,8 +12,10 @@ namespace gransph {
 
 std::filesystem::path paraview_script_path(const std::filesystem::path& dir, const std::string& case_name);
 
-// The script for the case's run in `dir` (which it names as a fallback for when __file__ is unset).
-std::string paraview_script(const Case& c, const std::filesystem::path& dir);
+// The script for the case's run; it finds the run's files beside itself, so it is the same
+// wherever the run is (and stays right when the folder is moved). The case name is letters,
+// digits, _ - . only (the case loader checks), so it needs no quoting.
+std::string paraview_script(const Case& c);
 
 // Writes it atomically into `dir`; throws Error naming the file on failure.
 void write_paraview_script(const Case& c, const std::filesystem::path& dir);

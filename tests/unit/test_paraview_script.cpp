@@ -1,5 +1,5 @@
-// The ParaView script beside every run: the run's numbers in it, written whole, valid Python for any
-// folder name. (That it runs in pvpython: the `paraview` test.)
+// The ParaView script beside every run: the run's numbers in it, written whole, valid Python, the
+// same wherever the run is. (That it runs in pvpython: the `paraview` test.)
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
@@ -49,12 +49,11 @@ fs::path fresh_folder(const std::string& name) {
 
 TEST_CASE("the ParaView script names the run's files, spacing and dimension", "[paraview]") {
   const Case c = load_case_from_string(minimal, "cases/pv.toml");
-  const std::string s = paraview_script(c, "/data/runs/pv");
+  const std::string s = paraview_script(c);
   CHECK(s.find("from paraview.simple import *") != std::string::npos);
   CHECK(s.find("NAME = \"pv_case\"") != std::string::npos);
   CHECK(s.find("SPACING = 0.0025  # numerics.particle_spacing [m]") != std::string::npos);
   CHECK(s.find("DIMENSION = 2") != std::string::npos);
-  CHECK(s.find("RUN_FOLDER = \"/data/runs/pv\"") != std::string::npos);
   CHECK(s.find("pvpython pv_case_paraview.py --screenshot") != std::string::npos);
   CHECK(s.find("\"Point Gaussian\"") != std::string::npos);
   CHECK(s.find("GaussianRadius = SPACING / 2") != std::string::npos);
@@ -63,7 +62,7 @@ TEST_CASE("the ParaView script names the run's files, spacing and dimension", "[
   CHECK(s.find("__file__") != std::string::npos);
   const Case c3 = load_case_from_string(minimal, "cases/pv.toml",
                                         {{"case.dimension", "3"}, {"column.depth", "0.05"}});
-  CHECK(paraview_script(c3, "/x").find("DIMENSION = 3") != std::string::npos);
+  CHECK(paraview_script(c3).find("DIMENSION = 3") != std::string::npos);
 }
 
 TEST_CASE("the ParaView script is written whole, beside the run", "[paraview]") {
@@ -71,7 +70,7 @@ TEST_CASE("the ParaView script is written whole, beside the run", "[paraview]") 
   const fs::path dir = fresh_folder("gransph_paraview_script");
   write_paraview_script(c, dir);
   CHECK(paraview_script_path(dir, "pv_case") == dir / "pv_case_paraview.py");
-  CHECK(read(dir / "pv_case_paraview.py") == paraview_script(c, dir));
+  CHECK(read(dir / "pv_case_paraview.py") == paraview_script(c));  // nothing of the folder in it
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     ++files;
@@ -87,20 +86,16 @@ TEST_CASE("the ParaView script is written whole, beside the run", "[paraview]") 
   fs::remove_all(dir);
 }
 
-TEST_CASE("the ParaView script is valid Python whatever the folder is called", "[paraview]") {
+TEST_CASE("the ParaView script is valid Python", "[paraview]") {
   if (std::system("python3 -c 'import ast' > /dev/null 2>&1") != 0) {
     WARN("no python3: not parsed");
     return;
   }
   const Case c = load_case_from_string(minimal, "cases/pv.toml");
-  const fs::path dir = fresh_folder("gransph paraview \"quoted\" back\\slash é");
+  const fs::path dir = fresh_folder("gransph_paraview_python");
   write_paraview_script(c, dir);
-  const std::string check = "import ast, sys; s = open(sys.argv[1], encoding='utf-8').read(); "
-                            "t = ast.parse(s); exec(compile(ast.Module([n for n in t.body if isinstance(n, ast.Assign) "
-                            "and getattr(n.targets[0], 'id', '') == 'RUN_FOLDER'], []), 'x', 'exec'), g := {}); "
-                            "assert g['RUN_FOLDER'] == sys.argv[2], g['RUN_FOLDER']";
-  const std::string cmd = "python3 -c \"" + check + "\" '" + (dir / "pv_case_paraview.py").string() + "' '" +
-                          dir.string() + "'";
+  const std::string cmd = "python3 -c 'import ast, sys; ast.parse(open(sys.argv[1], encoding=\"utf-8\").read())' " +
+                          (dir / "pv_case_paraview.py").string();
   CHECK(std::system(cmd.c_str()) == 0);
   fs::remove_all(dir);
 }
