@@ -23,9 +23,15 @@ if ! command -v Xvfb > /dev/null; then
 fi
 tmp=$(mktemp -d)
 xvfb=
-trap '[ -n "$xvfb" ] && kill "$xvfb" 2> /dev/null; rm -rf "$tmp"' EXIT
+# Wait for Xvfb to be gone: one still shutting down removes its socket /tmp/.X11-unix/X<n> after
+# its lock, and so the socket of a next Xvfb that took the same number.
+trap '[ -n "$xvfb" ] && { kill "$xvfb"; wait "$xvfb"; } 2> /dev/null; rm -rf "$tmp"' EXIT
 mkfifo "$tmp/display"
-Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3> "$tmp/display" 2> "$tmp/xvfb.log" &
+# -noreset: by default an X server resets when its last client disconnects and drops connections
+# that arrive meanwhile. Without it pvpython's render window failed to connect ("bad X server
+# connection") in 1 run of 8 to 1 of 2 here, and a plain Xlib client that connects and disconnects
+# in a loop lost 5-25 % of its connections; with it, none of 400 and 12 pvpython runs of 12.
+Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp -noreset 3> "$tmp/display" 2> "$tmp/xvfb.log" &
 xvfb=$!
 if ! read -r -t 30 number < "$tmp/display"; then
   echo "pvpython-offscreen: Xvfb did not start:" >&2
