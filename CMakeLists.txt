@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GRANSPH_NATIVE "Optimise for the build machine's CPU (-march=native)" OFF)
 option(GRANSPH_RENDER "Build the off-screen renderer (VTK + OSMesa) and `gransph render`" ON)
+option(GRANSPH_MPI "Domain decomposition over MPI (Open MPI), where MPI is found" ON)
 option(GRANSPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -36,6 +37,13 @@ if(GRANSPH_RENDER)
   list(APPEND GRANSPH_VTK_COMPONENTS CommonExecutionModel CommonMisc IOCore IOXMLParser IOImage
        RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
        ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2)
+endif()
+if(GRANSPH_MPI)
+  find_package(MPI COMPONENTS C CXX)
+  if(NOT MPI_FOUND)
+    message(STATUS "MPI not found: gransph runs on one rank (install libopenmpi-dev openmpi-bin for mpirun)")
+    set(GRANSPH_MPI OFF)
+  endif()
 endif()
 find_package(VTK 9.1 REQUIRED COMPONENTS ${GRANSPH_VTK_COMPONENTS})
 

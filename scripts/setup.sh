@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libvtk9-dev libosmesa6-dev
   catch2 libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   ffmpeg
+  libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
 )
 missing=()

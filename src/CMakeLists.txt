@@ -21,12 +21,18 @@ add_library(gransph_solver STATIC
   io/output_folder.cpp
   io/frame_output.cpp
   io/run_record.cpp
+  parallel/communicator.cpp
+  parallel/slabs.cpp
 )
 target_include_directories(gransph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gransph_solver
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus fmt::fmt
   PRIVATE gransph_reference nlohmann_json::nlohmann_json VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(gransph_solver PRIVATE GRANSPH_GIT_REVISION="${GRANSPH_GIT_REVISION}")
+if(GRANSPH_MPI)
+  target_link_libraries(gransph_solver PUBLIC MPI::MPI_C)
+  target_compile_definitions(gransph_solver PUBLIC GRANSPH_HAVE_MPI)
+endif()
 # SPH loops on Eigen fixed-size types want inlining and no aliasing checks.
 target_compile_options(gransph_solver PRIVATE $<$<CONFIG:Release>:-O3>)
 

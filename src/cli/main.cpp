@@ -11,6 +11,7 @@
 
 #include "case/case.hpp"
 #include "core/error.hpp"
+#include "parallel/communicator.hpp"
 #include "solver/run.hpp"
 
 #ifdef GRANSPH_HAVE_RENDER
@@ -59,9 +60,24 @@ class Progress {
   long last_steps_ = 0;
 };
 
+int gransph_main(int argc, char** argv);
+
 }  // namespace
 
+// Under mpirun every rank runs the same command (parallel/communicator.hpp); rank 0 speaks.
 int main(int argc, char** argv) {
+  gransph::Communicator::init(argc, argv);
+  const int code = gransph_main(argc, argv);
+  gransph::Communicator::finalize();
+  return code;
+}
+
+namespace {
+
+int gransph_main(int argc, char** argv) {
+  const gransph::Communicator& world = gransph::Communicator::world();
+  const bool speaks = world.rank() == 0;
+  bool in_run = false;
   CLI::App app{"gransph: SPH simulation of granular flows (Ikari & Gotoh 2016 elastic–plastic model)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("gransph ") + gransph::git_revision());
@@ -156,13 +172,26 @@ int main(int argc, char** argv) {
         out_dir = restart_dir;
         run_opts.restart = true;
       }
+      if (world.parallel()) {
+        const std::string what = run_opts.restart              ? "--restart"
+                                 : c.setup_kind == gransph::Setup::simple_shear ? "simple shear"
+                                 : c.dimension == 3            ? "a 3D case"
+                                                               : "";
+        if (!what.empty())
+          throw gransph::Error(fmt::format("{} runs on one rank only in this version (started with {} ranks): run "
+                                           "it without mpirun", what, world.size()));
+      }
+      quiet = quiet || !speaks;
       run_opts.out_dir = out_dir;
       run_opts.handle_signals = true;
       if (threads > 0) omp_set_num_threads(threads);
       run_opts.on_progress = Progress(quiet);
       run_opts.on_warning = [](const std::string& w) { std::cerr << "gransph: warning: " << w << "\n"; };
       for (int i = 0; i < argc; ++i) run_opts.command_line += (i ? " " : "") + std::string(argv[i]);
+      in_run = true;
       const gransph::RunResult r = gransph::run_case(c, run_opts);
+      in_run = false;
+      if (!speaks) return r.signal != 0 ? 128 + r.signal : 0;
       if (r.signal != 0) {
         std::cerr << fmt::format("{}: interrupted by {} at t = {:.6g} s after {} frames; checkpoint {}; continue with: "
                                  "gransph run {} --restart {}\n",
@@ -213,11 +242,17 @@ int main(int argc, char** argv) {
     if (*slip) return gransph::render::extract_slip_surfaces(slip_opts), 0;
 #endif
   } catch (const gransph::SimulationError& e) {
-    std::cerr << "gransph: simulation failed: " << e.what() << "\n";
+    // Under MPI raised on every rank together (Solver::stop_if).
+    if (speaks) std::cerr << "gransph: simulation failed: " << e.what() << "\n";
     return 3;
   } catch (const std::exception& e) {
-    std::cerr << "gransph: error: " << e.what() << "\n";
+    // An error of one rank during a run under MPI: the others wait for it in a collective call.
+    const bool all_ranks = !in_run || dynamic_cast<const gransph::AllRanksError*>(&e);
+    if (world.parallel() && !all_ranks) world.abort(std::string("error: ") + e.what(), 2);
+    if (speaks) std::cerr << "gransph: error: " << e.what() << "\n";
     return 2;
   }
   return 0;
 }
+
+}  // namespace

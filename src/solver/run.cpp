@@ -11,6 +11,7 @@
 #include "io/frame_output.hpp"
 #include "io/output_folder.hpp"
 #include "io/run_record.hpp"
+#include "parallel/communicator.hpp"
 #include "solver/interrupts.hpp"
 #include "solver/restart.hpp"
 #include "solver/schedule.hpp"
@@ -75,7 +76,8 @@ std::string kept_after_failure(const fs::path& dir, const FrameOutput<Dim>& outp
 }
 
 template <int Dim>
-Checkpoint<Dim> checkpoint_of(const Solver<Dim>& solver, const Schedule& schedule, const FrameOutput<Dim>& output) {
+Checkpoint<Dim> checkpoint_of(const Solver<Dim>& solver, const Particles<Dim>& all, const Schedule& schedule,
+                              const FrameOutput<Dim>& output) {
   Checkpoint<Dim> ck;
   const SolverState st = solver.state();
   ck.time = st.time, ck.last_dt = st.last_dt, ck.steps = st.steps;
@@ -85,7 +87,7 @@ Checkpoint<Dim> checkpoint_of(const Solver<Dim>& solver, const Schedule& schedul
   ck.pvd_frames = output.pvd().frames();
   ck.diagnostics_csv = output.diagnostics_csv();
   ck.shear_csv = output.shear_csv();
-  ck.particles = solver.particles();
+  ck.particles = all;
   return ck;
 }
 
@@ -167,18 +169,32 @@ void write_after_failure(Write&& write, const std::function<void(const std::stri
   }
 }
 
+// Under MPI (more than one rank) every rank runs this loop; rank 0 alone writes files, from the
+// particles gathered in the serial order (Solver::all_particles), and shares what decides the loop
+// (the bulk's speed for the at-rest test, a signal, an error).
 template <int Dim>
 RunResult run(const Case& c, const RunOptions& options) {
+  const Communicator& comm = Communicator::world();
+  const bool root = comm.rank() == 0;
   RunResult result;
   result.out_dir = options.out_dir.empty() ? fs::path("output") / c.name : options.out_dir;
   const fs::path dir = result.out_dir;
-  std::optional<RestartPoint<Dim>> restart = open_output<Dim>(c, options, dir);
+  std::optional<RestartPoint<Dim>> restart;
+  std::string refused;
+  try {
+    if (root) restart = open_output<Dim>(c, options, dir);
+  } catch (const Error& e) {
+    if (!comm.parallel()) throw;
+    refused = e.what();
+  }
+  if (comm.parallel() && !(refused = comm.first_error(refused)).empty()) throw AllRanksError(refused);
   const WallClock wall(restart ? restart->ck.wall_seconds : 0.0);
 
   Solver<Dim> solver(c);
-  result.material_particles = solver.particles().n_material;
-  result.boundary_particles = solver.particles().n_boundary();
-  FrameOutput<Dim> output(c, dir, solver.particles(), solver.kernel(), solver.material());
+  const Particles<Dim>& initial = solver.all_particles();
+  result.material_particles = initial.n_material;
+  result.boundary_particles = initial.n_boundary();
+  FrameOutput<Dim> output(c, dir, initial, solver.kernel(), solver.material());
   const int restarts = restart ? continue_from(*restart, solver, output, result) : 0;
   Schedule schedule(schedule_settings(c), solver.time(), restart ? restart->ck.next_frame : 1,
                     restart ? restart->ck.rest_since : -1.0);
@@ -186,10 +202,11 @@ RunResult run(const Case& c, const RunOptions& options) {
   const std::uint64_t hash = case_hash(c);
 
   auto record = [&](const std::string& status) {
-    write_run_record(dir, c, record_of(status, result, solver, output, restarts, options.command_line));
+    if (root) write_run_record(dir, c, record_of(status, result, solver, output, restarts, options.command_line));
   };
   auto checkpoint = [&](bool finished) {
-    Checkpoint<Dim> ck = checkpoint_of(solver, schedule, output);
+    Checkpoint<Dim> ck = checkpoint_of(solver, solver.all_particles(), schedule, output);
+    if (!root) return;
     ck.case_hash = hash, ck.wall_seconds = wall(), ck.restarts = restarts;
     ck.finished = finished, ck.stop_reason = result.stop_reason;
     result.checkpoint = slots.write(ck);
@@ -197,11 +214,12 @@ RunResult run(const Case& c, const RunOptions& options) {
   };
   auto finish = [&](const std::string& status) {
     summarise(result, status, solver, output, wall());
-    output.write_deposit_profile(solver.particles(), solver.kernel());
+    const Particles<Dim>& all = solver.all_particles();
+    if (root) output.write_deposit_profile(all, solver.kernel());
     record(status);
   };
   auto progress = [&](bool finished) {
-    if (options.on_progress) options.on_progress({solver.time(), c.end_time, wall(), solver.steps(), finished});
+    if (root && options.on_progress) options.on_progress({solver.time(), c.end_time, wall(), solver.steps(), finished});
   };
 
   const Interrupts interrupts(options.handle_signals, options.interrupt_after_steps);
@@ -210,7 +228,8 @@ RunResult run(const Case& c, const RunOptions& options) {
     if (restart) {
       output.rewrite();
     } else {
-      output.write(solver.particles(), solver.time());
+      const Particles<Dim>& all = solver.all_particles();
+      if (root) output.write(all, solver.time());
       checkpoint(false);  // a good state to come back to, whatever happens next
     }
     while (true) {
@@ -221,15 +240,20 @@ RunResult run(const Case& c, const RunOptions& options) {
       solver.step(dt);
       progress(false);
       if (schedule.output_due(solver.time())) {
-        tally_density(result.time_step, solver.particles(), c.density);
-        const FrameDiagnostics d = output.write(solver.particles(), solver.time());
-        const Schedule::Stop stop = schedule.frame_written(solver.time(), d.bulk_max_speed);
+        const Particles<Dim>& all = solver.all_particles();
+        double bulk_max_speed = 0.0;
+        if (root) {
+          tally_density(result.time_step, all, c.density);
+          bulk_max_speed = output.write(all, solver.time()).bulk_max_speed;
+        }
+        comm.broadcast(bulk_max_speed);
+        const Schedule::Stop stop = schedule.frame_written(solver.time(), bulk_max_speed);
         if (stop != Schedule::Stop::none) {
           result.stop_reason = to_string(stop);
           break;
         }
       }
-      if (const int sig = interrupts.requested(solver.steps())) {
+      if (const int sig = comm.max(interrupts.requested(solver.steps()))) {
         checkpoint(false);
         progress(true);
         result.signal = sig;

@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include "core/error.hpp"
+#include "parallel/communicator.hpp"
 
 namespace gransph {
 
@@ -66,6 +67,16 @@ Solver<Dim>::Solver(const Case& c)
   for (auto i : nbr_.cell_order()) if (i < p_.n_material) order.push_back(i);
   for (auto i : nbr_.cell_order()) if (i >= p_.n_material) order.push_back(i);
   p_.reorder(order, reorder_scratch_);
+  const Communicator& comm = Communicator::world();
+  if (comm.parallel()) {
+    if (shear || Dim == 3)
+      throw Error(fmt::format("{} runs on one rank only in this version (started with {} ranks): run it without "
+                              "mpirun", shear ? "simple shear" : "a 3D case", comm.size()));
+    // The halo: the search radius and a margin for round-off (a cell of that size straddling a
+    // slab edge must lie within it on both sides: parallel/slabs.hpp).
+    slabs_ = std::make_unique<Slabs<Dim>>(comm, 1.01 * (kernel_.support() + nbr_.skin()));
+    slabs_->distribute(p_);
+  }
   build_neighbours();
   // The initial state: at rest, η from a zero strain rate (the upper clip), accelerations of σ⁰.
   for (std::size_t a = 0; a < p_.n_material; ++a)
@@ -95,11 +106,17 @@ template <int Dim>
 StepLimits Solver<Dim>::step_limits() const {
   const std::size_t n = p_.n_material;
   double umax2 = 0.0, amax2 = 0.0, eta_max = 0.0;
+  const std::uint8_t* ghost = slabs_ ? slabs_->ghost().data() : nullptr;
 #pragma omp parallel for reduction(max : umax2, amax2, eta_max)
   for (std::size_t a = 0; a < n; ++a) {
+    if (ghost && ghost[a]) continue;
     umax2 = std::max(umax2, p_.u[a].squaredNorm());
     amax2 = std::max(amax2, p_.a[a].squaredNorm());
     eta_max = std::max(eta_max, p_.eta[a]);
+  }
+  if (slabs_) {
+    const Communicator& comm = slabs_->comm();
+    umax2 = comm.max(umax2), amax2 = comm.max(amax2), eta_max = comm.max(eta_max);
   }
   const Case& c = case_data_;
   constexpr double none = std::numeric_limits<double>::infinity();
@@ -152,6 +169,7 @@ void Solver<Dim>::kick_drift(double dt) {
 
 template <int Dim>
 void Solver<Dim>::neighbours() {
+  if (slabs_) return parallel_neighbours();
   const std::size_t n = p_.n_material;
   const int every = case_data_.reorder_interval;
   if (every > 0 && steps_ > 0 && steps_ % every == 0) {
@@ -170,6 +188,40 @@ void Solver<Dim>::neighbours() {
   } else {
     update_neighbours();
   }
+}
+
+// neighbours() under MPI: at a build of the candidates (some particle moved skin/2, or the periodic
+// reorder) the owned particles migrate and the ghosts are made anew; else the ghosts' positions.
+template <int Dim>
+void Solver<Dim>::parallel_neighbours() {
+  const int every = case_data_.reorder_interval;
+  const bool reorder = every > 0 && steps_ > 0 && steps_ % every == 0;
+  // Sooner than the list's own 0.49 skin: then the list never rebuilds on its own between migrations.
+  const double limit = 0.45 * nbr_.skin();
+  if (reorder || !(slabs_->max_displacement2(p_.x) < limit * limit)) {
+    {
+      Stopwatch sw{timers_.neighbours};
+      slabs_->migrate(p_);
+      if (reorder) slabs_->rekey(p_, kernel_.support() + nbr_.skin());
+    }
+    build_neighbours();
+  } else {
+    forward({"x"}, Ghosts::material);
+    update_neighbours();
+  }
+}
+
+template <int Dim>
+const Particles<Dim>& Solver<Dim>::all_particles() {
+  if (!slabs_) return p_;
+  gathered_ = slabs_->gather(p_);
+  return gathered_;
+}
+
+template <int Dim>
+void Solver<Dim>::stop_if(const std::string& message) const {
+  const std::string m = slabs_ ? slabs_->comm().first_error(message) : message;
+  if (!m.empty()) throw SimulationError(m);
 }
 
 template <int Dim>
@@ -193,6 +245,7 @@ void Solver<Dim>::prescribe_shear_velocity() {
 
 template <int Dim>
 void Solver<Dim>::boundary_velocity() {
+  forward({"u"}, Ghosts::material);  // from kick_drift
   Stopwatch sw{timers_.boundary};
   // Dummy velocity from the Shepard-interpolated material velocity ũ (Adami et al. 2012):
   // no-slip (and friction) u_d = −ũ, free-slip u_d = ũ mirrored in the wall.
@@ -292,8 +345,10 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
 
 template <int Dim>
 void Solver<Dim>::stress_update(double dt) {
+  forward({"u"}, Ghosts::boundary);  // from boundary_velocity (x, ρ, σ: as forwarded since they changed)
   Stopwatch sw{timers_.stress};
   const std::size_t n = p_.n_material;
+  drho_dt_.resize(n);  // under MPI the local count changes at migrations
   const bool stress_diffusion = case_data_.stress_diffusion > 0.0;
   if (stress_diffusion) sigma_new_.resize(n);
   auto& sigma_new = sigma_new_;
@@ -310,26 +365,31 @@ void Solver<Dim>::stress_update(double dt) {
       summation_density_, corrected_gradient_, stress_diffusion);
   // Density and stress after every particle has read its neighbours' old values (I&G 1).
   std::size_t bad = n;
+  const std::uint8_t* ghost = slabs_ ? slabs_->ghost().data() : nullptr;
 #pragma omp parallel for reduction(min : bad)
   for (std::size_t a = 0; a < n; ++a) {
     if (stress_diffusion) p_.sigma[a] = sigma_new[a];
     p_.rho[a] += dt * drho_dt_[a];
     const double ratio = p_.rho[a] / rho0_;
+    if (ghost && ghost[a]) continue;  // its owner checks it
     if (!(ratio > 0.5 && ratio < 2.0) || !p_.sigma[a].allFinite()) bad = std::min(bad, a);
   }
+  std::string message;
   if (bad < n) {
     const bool stress_bad = !p_.sigma[bad].allFinite();
-    throw SimulationError(fmt::format(
+    message = fmt::format(
         "at t = {:.6g} s (step {}): particle {} has {} — the run became unstable; likely cause: a time step "
         "too large for the stiffness (lower numerics.cfl) or a spacing too coarse for the flow",
         time_ + dt, steps_ + 1, p_.id[bad],
         stress_bad ? std::string("a non-finite stress")
-                   : fmt::format("density {:.6g} kg/m^3, outside 0.5–2 × the initial {:.6g}", p_.rho[bad], rho0_)));
+                   : fmt::format("density {:.6g} kg/m^3, outside 0.5–2 × the initial {:.6g}", p_.rho[bad], rho0_));
   }
+  if (slabs_ || !message.empty()) stop_if(message);
 }
 
 template <int Dim>
 void Solver<Dim>::boundary_stress() {
+  forward({"rho", "sigma"}, Ghosts::material);  // from stress_update
   Stopwatch sw{timers_.boundary};
   // Dummy stress: Shepard-weighted material stress plus the gravity correction of Adami et al.
   // (2012), σ_d = (Σ σ_b W_db − I (g·Σ ρ_b x_db W_db)) / Σ W_db; mirrored in the wall for free-slip
@@ -369,6 +429,8 @@ void Solver<Dim>::boundary_stress() {
 
 template <int Dim>
 void Solver<Dim>::accelerations() {
+  forward({"sigma"}, Ghosts::boundary);  // from boundary_stress
+  forward({"eta"}, Ghosts::material);     // from stress_update
   Stopwatch sw{timers_.forces};
   const std::size_t n = p_.n_material;
   const bool viscous = diffusion_.model != Diffusion::none && diffusion_.model != Diffusion::artificial_viscosity;
@@ -472,8 +534,10 @@ void Solver<Dim>::check_domain() const {
   const std::size_t n = p_.n_material;
   std::size_t bad = n;
   const Domain& d = domain_;
+  const std::uint8_t* ghost = slabs_ ? slabs_->ghost().data() : nullptr;
 #pragma omp parallel for reduction(min : bad)
   for (std::size_t a = 0; a < n; ++a) {
+    if (ghost && ghost[a]) continue;  // its owner checks it
     const V& x = p_.x[a];
     bool out = !x.allFinite() || !p_.u[a].allFinite();
     if (!out) {
@@ -483,7 +547,12 @@ void Solver<Dim>::check_domain() const {
     if constexpr (Dim == 3) out = out || x.z() < d.zmin || x.z() > d.zmax;
     if (out) bad = std::min(bad, a);
   }
-  if (bad == n) return;
+  if (slabs_ || bad < n) stop_if(bad < n ? domain_error(bad) : std::string());
+}
+
+template <int Dim>
+std::string Solver<Dim>::domain_error(std::size_t bad) const {
+  const Domain& d = domain_;
   const V& x = p_.x[bad];
   std::string what, cause;
   const bool finite = x.allFinite() && p_.u[bad].allFinite();
@@ -514,8 +583,8 @@ void Solver<Dim>::check_domain() const {
     what = fmt::format("gone through the bed or wall ({:.4g} m along the bed, {:.4g} m above it)", b.s, b.n);
     cause = "the boundary did not hold it: a time step too large or too few dummy layers";
   }
-  throw SimulationError(fmt::format("at t = {:.6g} s (step {}): particle {} has {}; likely cause: {}", time_,
-                                    steps_ + 1, p_.id[bad], what, cause));
+  return fmt::format("at t = {:.6g} s (step {}): particle {} has {}; likely cause: {}", time_, steps_ + 1, p_.id[bad],
+                     what, cause);
 }
 
 template class Solver<2>;

@@ -7,12 +7,14 @@
 // bed the bed-aligned frame, gravity g(sin θ, −cos θ[, 0]).
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <string>
 
 #include "case/case.hpp"
 #include "case/geometry.hpp"
 #include "material/diffusion.hpp"
 #include "material/material.hpp"
+#include "parallel/slabs.hpp"
 #include "particles/particles.hpp"
 #include "sph/kernel.hpp"
 #include "sph/neighbours.hpp"
@@ -64,8 +66,13 @@ class Solver {
   double stable_dt() const { return step_limits().dt(); }
   StepLimits step_limits() const;
 
+  // This rank's particles: under MPI its slab's and the ghosts (ghost() tells them apart).
   const Particles<Dim>& particles() const { return p_; }
   Particles<Dim>& particles() { return p_; }
+  // Every particle in the serial order: particles() on one rank; under MPI gathered on rank 0 (empty
+  // elsewhere; every rank must call it).
+  const Particles<Dim>& all_particles();
+  bool ghost(std::size_t i) const { return slabs_ && slabs_->ghost()[i]; }
   const Case& case_() const { return case_data_; }
   const Material& material() const { return material_; }
   const Kernel& kernel() const { return kernel_; }
@@ -98,6 +105,14 @@ class Solver {
   void momentum();
   void advance_clock(double dt) { time_ += dt, last_dt_ = dt, ++steps_; }
   void check_domain() const;
+  std::string domain_error(std::size_t bad) const;
+  // Throws `message` as a SimulationError; under MPI on every rank, the lowest rank's message.
+  void stop_if(const std::string& message) const;
+  // Under MPI: the ghosts get their owners' values of the fields the next phase reads.
+  void forward(std::initializer_list<const char*> fields, Ghosts which) {
+    if (slabs_) slabs_->forward(p_, fields, which);
+  }
+  void parallel_neighbours();
   // The condition of dummy particle d: the side walls' in 3D (normal along z), else the bed's.
   BedCondition condition_of(std::size_t d) const {
     if constexpr (Dim == 3)
@@ -127,6 +142,8 @@ class Solver {
   std::vector<std::uint32_t> order_;     // scratch of the periodic reorder
   std::vector<double> reorder_scratch_;  // scratch of Particles::reorder
   PhaseTimes timers_;
+  std::unique_ptr<Slabs<Dim>> slabs_;  // under MPI (more than one rank) only
+  Particles<Dim> gathered_;            // all_particles() under MPI
 };
 
 extern template class Solver<2>;

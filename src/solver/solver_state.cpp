@@ -13,6 +13,7 @@ SolverState Solver<Dim>::state() const {
 
 template <int Dim>
 void Solver<Dim>::restore(const SolverState& s, Particles<Dim> particles) {
+  if (slabs_) throw Error("a restart runs on one rank only in this version: run it without mpirun");
   const Particles<Dim>& q = particles;
   if (!(q.consistent() && q.size() == p_.size() && q.n_material == p_.n_material))
     throw Error(fmt::format("cannot restore: {} particles ({} material), this case builds {} ({} material)", q.size(),

@@ -1,0 +1,51 @@
+#pragma once
+// The ranks of a run. Under mpirun (and built with MPI: GRANSPH_MPI) MPI_COMM_WORLD; otherwise —
+// built without MPI, or started without mpirun — one rank and no MPI call at all, so a serial run
+// is today's run. Every call below is collective (all ranks make it, in the same order) except
+// rank(), size() and abort(). Messages are bytes: the particle records of parallel/domain.hpp.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace gransph {
+
+// An error every rank raised together (so every rank stops, and rank 0 alone says why).
+struct AllRanksError : Error {
+  using Error::Error;
+};
+
+class Communicator {
+ public:
+  using Bytes = std::vector<char>;
+
+  // MPI_Init when started by an MPI launcher (and built with MPI); else nothing. Once, in main.
+  static void init(int& argc, char**& argv);
+  static void finalize();
+  static const Communicator& world();
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool parallel() const { return size_ > 1; }
+
+  double min(double v) const;
+  double max(double v) const;
+  long sum(long v) const;
+  int max(int v) const;
+  // One error for all ranks: the message of the lowest rank that has one ("" on every rank when none).
+  std::string first_error(const std::string& mine) const;
+  void broadcast(double& v, int root = 0) const;
+  // send[r] goes to rank r; returns what each rank sent here. With `sizes`, the receive sizes are
+  // known (the halo's forward exchange) and not exchanged first.
+  std::vector<Bytes> exchange(const std::vector<Bytes>& send, const std::vector<std::size_t>* sizes = nullptr) const;
+  // Every rank's bytes, in rank order, on `root` (empty elsewhere).
+  Bytes gather(const Bytes& mine, int root = 0) const;
+  // Prints "gransph: <message>" on stderr and stops every rank with `code` (serial: exits).
+  [[noreturn]] void abort(const std::string& message, int code) const;
+
+ private:
+  int rank_ = 0, size_ = 1;
+};
+
+}  // namespace gransph

@@ -1,0 +1,288 @@
+#include "parallel/slabs.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <type_traits>
+
+#include "core/error.hpp"
+
+namespace gransph {
+
+namespace {
+// A particle's record in a message: its key, whether it is material, then its fields in registry
+// order (the material ones only for a material particle), each as its bytes.
+constexpr std::size_t header = sizeof(std::uint64_t) + 1;
+
+struct Record {
+  std::uint64_t key;
+  bool material;
+  const char* at;  // the record's first byte
+};
+
+// Material first, each kind by key: the serial order.
+bool serial_order(const Record& a, const Record& b) {
+  return a.material != b.material ? a.material : a.key < b.key;
+}
+
+template <class T>
+void put(char*& w, const T& v) {
+  std::memcpy(w, static_cast<const void*>(&v), sizeof v);
+  w += sizeof v;
+}
+template <class T>
+T take(const char*& r) {
+  T v;
+  std::memcpy(static_cast<void*>(&v), r, sizeof v);
+  r += sizeof v;
+  return v;
+}
+
+// The records of a message, in order (`all`, `material`: the bytes of each kind's fields).
+void read_records(const Communicator::Bytes& b, std::size_t all, std::size_t material, std::vector<Record>& out) {
+  for (const char* r = b.data(); r < b.data() + b.size();) {
+    const char* at = r;
+    const auto key = take<std::uint64_t>(r);
+    const bool is_material = take<char>(r);
+    out.push_back({key, is_material, at});
+    r += is_material ? material : all;
+  }
+}
+
+// The record's particle appended to q (material records before boundary ones).
+template <int Dim>
+void append(const Record& rec, Particles<Dim>& q) {
+  const char* r = rec.at + header;
+  Particles<Dim>::for_each_field(q, [&](auto& v, const Field& f) {
+    if (rec.material || f.range == FieldRange::all) v.push_back(take<typename std::decay_t<decltype(v)>::value_type>(r));
+  });
+  q.n_material += rec.material;
+}
+}  // namespace
+
+template <int Dim>
+Slabs<Dim>::Slabs(const Communicator& comm, double halo) : comm_(comm), halo_(halo) {
+  Particles<Dim> empty;
+  bool first = true;
+  Particles<Dim>::for_each_field(empty, [&](const auto& v, const Field& f) {
+    if (first && std::strcmp(f.name, "x") != 0) throw Error("internal: the registry's first field must be x");
+    first = false;
+    const std::size_t n = sizeof(typename std::decay_t<decltype(v)>::value_type);
+    bytes_material_ += n;
+    if (f.range == FieldRange::all) bytes_all_ += n;
+  });
+}
+
+template <int Dim>
+int Slabs<Dim>::owner(double x) const {
+  return static_cast<int>(std::upper_bound(edges_.begin() + 1, edges_.end() - 1, x) - (edges_.begin() + 1));
+}
+
+template <int Dim>
+void Slabs<Dim>::pack(const Particles<Dim>& p, std::size_t i, Bytes& out) const {
+  const bool material = i < p.n_material;
+  const std::size_t at = out.size();
+  out.resize(at + header + (material ? bytes_material_ : bytes_all_));
+  char* w = out.data() + at;
+  put(w, key_[i]);
+  put(w, static_cast<char>(material));
+  Particles<Dim>::for_each_field(p, [&](const auto& v, const Field& f) {
+    if (material || f.range == FieldRange::all) put(w, v[i]);
+  });
+}
+
+template <int Dim>
+void Slabs<Dim>::distribute(Particles<Dim>& p) {
+  const int ranks = comm_.size();
+  key_.resize(p.size());
+  std::iota(key_.begin(), key_.end(), std::uint64_t{0});
+  ghost_.assign(p.size(), 0);
+  // Equal counts of material particles (of all, if there is none).
+  const std::size_t n = p.n_material > 0 ? p.n_material : p.size();
+  std::vector<double> xs(n);
+  for (std::size_t i = 0; i < n; ++i) xs[i] = p.x[i][0];
+  std::sort(xs.begin(), xs.end());
+  edges_.assign(ranks + 1, 0.0);
+  edges_.front() = -std::numeric_limits<double>::infinity();
+  edges_.back() = std::numeric_limits<double>::infinity();
+  for (int r = 1; r < ranks; ++r) edges_[r] = xs[n * r / ranks];
+  std::vector<Bytes> owned(1);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (owner(p.x[i][0]) == comm_.rank()) pack(p, i, owned[0]);
+  settle(p, owned);
+}
+
+template <int Dim>
+void Slabs<Dim>::migrate(Particles<Dim>& p) {
+  std::vector<Bytes> send(comm_.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!ghost_[i]) pack(p, i, send[owner(p.x[i][0])]);
+  settle(p, comm_.exchange(send));
+}
+
+template <int Dim>
+void Slabs<Dim>::settle(Particles<Dim>& p, const std::vector<Bytes>& owned) {
+  const int ranks = comm_.size(), me = comm_.rank();
+  auto parse = [&](const Bytes& b, std::vector<Record>& out) { read_records(b, bytes_all_, bytes_material_, out); };
+  std::vector<Record> records;
+  for (const Bytes& b : owned) parse(b, records);
+  const std::size_t n_owned = records.size();
+  // Ghosts: each owned particle to every other rank whose slab it lies within the halo of.
+  std::vector<Bytes> send(ranks);
+  std::vector<std::vector<std::uint32_t>> sent(ranks);  // owned record numbers, in the order sent
+  for (std::size_t j = 0; j < n_owned; ++j) {
+    const char* r = records[j].at + header;
+    const double x = take<V>(r)[0];
+    const std::size_t length = header + (records[j].material ? bytes_material_ : bytes_all_);
+    for (int s = 0; s < ranks; ++s) {
+      if (s == me || x < edges_[s] - halo_ || x >= edges_[s + 1] + halo_) continue;
+      send[s].insert(send[s].end(), records[j].at, records[j].at + length);
+      sent[s].push_back(static_cast<std::uint32_t>(j));
+    }
+  }
+  const std::vector<Bytes> received = comm_.exchange(send);
+  std::vector<std::size_t> first_ghost(ranks + 1, n_owned);  // record numbers of the ghosts from each rank
+  for (int s = 0; s < ranks; ++s) {
+    first_ghost[s] = records.size();
+    parse(received[s], records);
+  }
+  first_ghost[ranks] = records.size();
+  // Owned and ghosts together in the serial order.
+  std::vector<std::uint32_t> order(records.size()), position(records.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return serial_order(records[a], records[b]); });
+  Particles<Dim> q;
+  key_.resize(records.size());
+  ghost_.resize(records.size());
+  owned_material_ = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const Record& rec = records[order[k]];
+    position[order[k]] = static_cast<std::uint32_t>(k);
+    key_[k] = rec.key;
+    ghost_[k] = order[k] >= n_owned;
+    owned_material_ += rec.material && order[k] < n_owned;
+    append(rec, q);
+  }
+  send_.assign(ranks, {});
+  recv_.assign(ranks, {});
+  for (int s = 0; s < ranks; ++s) {
+    for (std::uint32_t j : sent[s]) send_[s].push_back(position[j]);
+    for (std::size_t g = first_ghost[s]; g < first_ghost[s + 1]; ++g) recv_[s].push_back(position[g]);
+  }
+  p = std::move(q);
+  x_build_ = p.x;
+}
+
+template <int Dim>
+void Slabs<Dim>::rekey(Particles<Dim>& p, double cell) {
+  // The serial sort's grid (NeighbourList::sort_cells): anchored at the bounding box of all particles.
+  V lo = V::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!ghost_[i]) lo = lo.cwiseMin(p.x[i]), hi = hi.cwiseMax(p.x[i]);
+  std::array<std::size_t, Dim> cells{};
+  for (int k = 0; k < Dim; ++k) {
+    lo[k] = comm_.min(lo[k]), hi[k] = comm_.max(hi[k]);
+    cells[k] = static_cast<std::size_t>((hi[k] - lo[k]) / cell) + 1;
+  }
+  const std::size_t n = p.n_material;
+  std::vector<std::uint64_t> cell_of(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t c = 0;
+    for (int k = Dim - 1; k >= 0; --k) c = c * cells[k] + static_cast<std::size_t>((p.x[i][k] - lo[k]) / cell);
+    cell_of[i] = c;
+  }
+  // Local material is in key order: a stable sort by cell keeps the old order within a cell.
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return cell_of[a] < cell_of[b]; });
+  std::uint64_t rank_in_cell = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = order[k];
+    rank_in_cell = k > 0 && cell_of[order[k - 1]] == cell_of[i] ? rank_in_cell + 1 : 0;
+    if (!ghost_[i]) key_[i] = (cell_of[i] << 32) | rank_in_cell;
+  }
+  migrate(p);  // the ghosts with their new keys, all in the new order
+}
+
+template <int Dim>
+void Slabs<Dim>::forward(Particles<Dim>& p, std::initializer_list<const char*> fields, Ghosts which) const {
+  std::vector<char> wanted;  // per registry field
+  std::size_t bytes_all = 0, bytes_material = 0;
+  Particles<Dim>::for_each_field(p, [&](const auto& v, const Field& f) {
+    bool w = false;
+    for (const char* name : fields) w = w || std::strcmp(name, f.name) == 0;
+    wanted.push_back(w);
+    if (!w) return;
+    const std::size_t n = sizeof(typename std::decay_t<decltype(v)>::value_type);
+    bytes_material += n;
+    if (f.range == FieldRange::all) bytes_all += n;
+  });
+  auto selected = [&](std::size_t i) {
+    return which == Ghosts::all || (which == Ghosts::material) == (i < p.n_material);
+  };
+  const int ranks = comm_.size();
+  std::vector<Bytes> send(ranks);
+  std::vector<std::size_t> sizes(ranks, 0);
+  for (int s = 0; s < ranks; ++s) {
+    for (std::uint32_t i : send_[s])
+      if (selected(i)) sizes[s] += i < p.n_material ? bytes_material : bytes_all;
+    send[s].resize(sizes[s]);
+    char* w = send[s].data();
+    for (std::uint32_t i : send_[s]) {
+      if (!selected(i)) continue;
+      std::size_t k = 0;
+      Particles<Dim>::for_each_field(p, [&](const auto& v, const Field& f) {
+        if (wanted[k++] && (i < p.n_material || f.range == FieldRange::all)) put(w, v[i]);
+      });
+    }
+    sizes[s] = 0;
+    for (std::uint32_t g : recv_[s])
+      if (selected(g)) sizes[s] += g < p.n_material ? bytes_material : bytes_all;
+  }
+  const std::vector<Bytes> received = comm_.exchange(send, &sizes);
+  for (int s = 0; s < ranks; ++s) {
+    const char* r = received[s].data();
+    for (std::uint32_t g : recv_[s]) {
+      if (!selected(g)) continue;
+      std::size_t k = 0;
+      Particles<Dim>::for_each_field(p, [&](auto& v, const Field& f) {
+        if (wanted[k++] && (g < p.n_material || f.range == FieldRange::all))
+          v[g] = take<typename std::decay_t<decltype(v)>::value_type>(r);
+      });
+    }
+  }
+}
+
+template <int Dim>
+double Slabs<Dim>::max_displacement2(const std::vector<V>& x) const {
+  double d2max = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (ghost_[i]) continue;
+    const double d2 = (x[i] - x_build_[i]).squaredNorm();
+    if (!(d2 < d2max)) d2max = std::isnan(d2) ? std::numeric_limits<double>::infinity() : d2;
+  }
+  return comm_.max(d2max);
+}
+
+template <int Dim>
+Particles<Dim> Slabs<Dim>::gather(const Particles<Dim>& p) const {
+  Bytes mine;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!ghost_[i]) pack(p, i, mine);
+  const Bytes all = comm_.gather(mine);
+  std::vector<Record> records;
+  read_records(all, bytes_all_, bytes_material_, records);
+  std::sort(records.begin(), records.end(), serial_order);
+  Particles<Dim> q;
+  for (const Record& rec : records) append(rec, q);
+  return q;
+}
+
+template class Slabs<2>;
+template class Slabs<3>;
+
+}  // namespace gransph

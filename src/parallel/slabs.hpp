@@ -1,0 +1,76 @@
+#pragma once
+// Domain decomposition in slabs along the computational frame's x (along the bed): rank r owns
+// the particles, material and boundary, with edge_r ≤ x < edge_{r+1}, the edges cut at equal
+// counts of material particles at the start (no re-balancing yet). Each rank also holds ghost
+// copies of the other ranks' particles within `halo` (≥ the search radius 2h + skin) of its slab:
+// a particle that stays inside the slab until the next neighbour-list build (none moves more than
+// skin/2 meanwhile) finds all its neighbours among them. Owned particles that left the slab move to
+// their new owner at the builds (`migrate`, which also makes the ghosts anew); between builds
+// `forward` copies the fields a phase reads from the owners onto the ghosts.
+//
+// Bit-identity with the serial run: the serial sums visit a particle's neighbours in ascending index
+// of its arrays (material first). Every particle here carries a key ordered as that index: at the
+// start the serial index itself; at each periodic reorder (the serial `neighbours()` sorts the
+// material into cells of the search radius on the grid anchored at the bounding box of all
+// particles, keeping the old order within a cell) the key (cell, rank within the cell by old key),
+// computed on the same global grid. A cell straddling a slab edge lies within the halo of both
+// slabs, so its owner sees all of it. Each rank keeps its particles (owned and ghost; material
+// first) sorted by key: its rows, in ascending local index, are the serial rows, summed in the same
+// order — bit for bit, whatever the number of ranks.
+#include <cstdint>
+#include <initializer_list>
+#include <vector>
+
+#include "parallel/communicator.hpp"
+#include "particles/particles.hpp"
+
+namespace gransph {
+
+enum class Ghosts { material, boundary, all };  // which ghosts a forward updates
+
+template <int Dim>
+class Slabs {
+ public:
+  using V = Vec<Dim>;
+  Slabs(const Communicator& comm, double halo);
+
+  // From the whole system in the serial order (every rank built it): cuts the slabs and keeps this
+  // rank's particles and ghosts.
+  void distribute(Particles<Dim>& p);
+  // Owned particles outside the slab go to their owner; the ghosts are made anew (all fields).
+  void migrate(Particles<Dim>& p);
+  // The periodic reorder of the material with search-radius cells `cell` (after migrate).
+  void rekey(Particles<Dim>& p, double cell);
+  // The ghosts (of `which` kind) get their owners' values of the named fields (registry names).
+  void forward(Particles<Dim>& p, std::initializer_list<const char*> fields, Ghosts which) const;
+  // The largest squared displacement of any particle since the last migrate, over all ranks.
+  double max_displacement2(const std::vector<V>& x) const;
+  // Every rank's owned particles on rank 0, in the serial order; elsewhere empty.
+  Particles<Dim> gather(const Particles<Dim>& p) const;
+
+  const Communicator& comm() const { return comm_; }
+  const std::vector<std::uint8_t>& ghost() const { return ghost_; }  // per local particle
+  std::size_t owned_material() const { return owned_material_; }
+
+ private:
+  using Bytes = Communicator::Bytes;
+  int owner(double x) const;
+  void pack(const Particles<Dim>& p, std::size_t i, Bytes& out) const;
+  // Makes the ghosts of the owned records `owned` and sets p to owned + ghosts in key order.
+  void settle(Particles<Dim>& p, const std::vector<Bytes>& owned);
+
+  const Communicator& comm_;
+  double halo_;
+  std::vector<double> edges_;  // size + 1: rank r owns [edges_[r], edges_[r + 1])
+  std::size_t bytes_all_ = 0, bytes_material_ = 0;  // of a boundary / material particle's fields
+  std::vector<std::uint64_t> key_;
+  std::vector<std::uint8_t> ghost_;
+  std::vector<std::vector<std::uint32_t>> send_, recv_;  // per rank: owned it holds as ghosts; its ghosts here
+  std::vector<V> x_build_;
+  std::size_t owned_material_ = 0;
+};
+
+extern template class Slabs<2>;
+extern template class Slabs<3>;
+
+}  // namespace gransph
