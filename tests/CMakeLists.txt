@@ -22,3 +22,10 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validation/CMakeLists.txt)
   add_subdirectory(validation)
 endif()
+# MPI: runs on 2, 3, 4 ranks bit-identical to the serial run (mpirun --oversubscribe --allow-run-as-root).
+if(GRANSPH_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi_bit_identical
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh $<TARGET_FILE:gransph> ${PROJECT_SOURCE_DIR}
+                   ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi_bit_identical PROPERTIES LABELS "mpi" TIMEOUT 300)
+endif()
