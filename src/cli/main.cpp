@@ -175,7 +175,6 @@ int gransph_main(int argc, char** argv) {
       if (world.parallel()) {
         const std::string what = run_opts.restart              ? "--restart"
                                  : c.setup_kind == gransph::Setup::simple_shear ? "simple shear"
-                                 : c.dimension == 3            ? "a 3D case"
                                                                : "";
         if (!what.empty())
           throw gransph::Error(fmt::format("{} runs on one rank only in this version (started with {} ranks): run "

@@ -47,6 +47,9 @@ double Communicator::max(double v) const {
   if (parallel()) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   return v;
 }
+void Communicator::max(double* v, int n) const {
+  if (parallel()) MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+}
 long Communicator::sum(long v) const {
   if (parallel()) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
   return v;
@@ -137,6 +140,7 @@ void Communicator::init(int&, char**&) {
 void Communicator::finalize() {}
 double Communicator::min(double v) const { return v; }
 double Communicator::max(double v) const { return v; }
+void Communicator::max(double*, int) const {}
 long Communicator::sum(long v) const { return v; }
 int Communicator::max(int v) const { return v; }
 std::string Communicator::first_error(const std::string& mine) const { return mine; }

@@ -31,6 +31,7 @@ class Communicator {
 
   double min(double v) const;
   double max(double v) const;
+  void max(double* v, int n) const;  // element-wise, in place
   long sum(long v) const;
   int max(int v) const;
   // One error for all ranks: the message of the lowest rank that has one ("" on every rank when none).

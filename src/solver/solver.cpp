@@ -69,9 +69,9 @@ Solver<Dim>::Solver(const Case& c)
   p_.reorder(order, reorder_scratch_);
   const Communicator& comm = Communicator::world();
   if (comm.parallel()) {
-    if (shear || Dim == 3)
-      throw Error(fmt::format("{} runs on one rank only in this version (started with {} ranks): run it without "
-                              "mpirun", shear ? "simple shear" : "a 3D case", comm.size()));
+    if (shear)
+      throw Error(fmt::format("simple shear runs on one rank only (started with {} ranks): run it without mpirun",
+                              comm.size()));
     // The halo: the search radius and a margin for round-off (a cell of that size straddling a
     // slab edge must lie within it on both sides: parallel/slabs.hpp).
     slabs_ = std::make_unique<Slabs<Dim>>(comm, 1.01 * (kernel_.support() + nbr_.skin()));
@@ -115,8 +115,9 @@ StepLimits Solver<Dim>::step_limits() const {
     eta_max = std::max(eta_max, p_.eta[a]);
   }
   if (slabs_) {
-    const Communicator& comm = slabs_->comm();
-    umax2 = comm.max(umax2), amax2 = comm.max(amax2), eta_max = comm.max(eta_max);
+    double m[3] = {umax2, amax2, eta_max};
+    slabs_->comm().max(m, 3);
+    umax2 = m[0], amax2 = m[1], eta_max = m[2];
   }
   const Case& c = case_data_;
   constexpr double none = std::numeric_limits<double>::infinity();
@@ -429,8 +430,9 @@ void Solver<Dim>::boundary_stress() {
 
 template <int Dim>
 void Solver<Dim>::accelerations() {
-  forward({"sigma"}, Ghosts::boundary);  // from boundary_stress
-  forward({"eta"}, Ghosts::material);     // from stress_update
+  // σ of the walls from boundary_stress, η from stress_update (and σ of the material, unchanged
+  // since boundary_stress: one exchange instead of two).
+  forward({"sigma", "eta"}, Ghosts::all);
   Stopwatch sw{timers_.forces};
   const std::size_t n = p_.n_material;
   const bool viscous = diffusion_.model != Diffusion::none && diffusion_.model != Diffusion::artificial_viscosity;

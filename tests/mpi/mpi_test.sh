@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# MPI: a small 2D collapse on 2, 3 and 4 ranks (and 2 ranks × 2 threads) writes the very files the
-# serial run writes — frames, pvd, diagnostics.csv, deposit_profile.csv — byte for byte; the
-# refusals under mpirun say so once and exit 2.
+# MPI: a small 2D collapse on 2, 3 and 4 ranks (and 2 ranks × 2 threads), and a coarse 3D channel
+# collapse on 3, write the very files the serial run writes — frames, pvd, diagnostics.csv,
+# deposit_profile.csv — byte for byte; the refusals under mpirun say so once and exit 2; a failure
+# stops every rank with the serial run's message.
 # Usage: mpi_test.sh GRANSPH SOURCE_DIR MPIEXEC
 set -euo pipefail
 gransph=$1
@@ -16,15 +17,16 @@ sets=(--set case.end_time=0.03 --set case.output_interval=0.005 --quiet)
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 "$gransph" run "$case_file" --out "$tmp/serial" --threads 1 "${sets[@]}"
+# same_as_serial RUN [SERIAL NAME]: RUN's files are SERIAL's (default: serial, small_collapse)
 same_as_serial() {
-  local run=$1
-  for f in small_collapse.pvd diagnostics.csv deposit_profile.csv frames/small_collapse_000000.vtu; do
+  local run=$1 serial=${2:-serial} name=${3:-small_collapse}
+  for f in $name.pvd diagnostics.csv deposit_profile.csv frames/${name}_000000.vtu; do
     [ -f "$tmp/$run/$f" ] || fail "$run: no $f"
   done
-  (cd "$tmp/serial" && for f in small_collapse.pvd diagnostics.csv deposit_profile.csv frames/*.vtu; do
+  (cd "$tmp/$serial" && for f in $name.pvd diagnostics.csv deposit_profile.csv frames/*.vtu; do
      cmp -s "$f" "$tmp/$run/$f" || fail "$run: $f differs from the serial run"
    done)
-  [ "$(ls "$tmp/$run/frames" | wc -l)" = "$(ls "$tmp/serial/frames" | wc -l)" ] || fail "$run: frame count"
+  [ "$(ls "$tmp/$run/frames" | wc -l)" = "$(ls "$tmp/$serial/frames" | wc -l)" ] || fail "$run: frame count"
   grep -q '"status": "completed"' "$tmp/$run/run.json" || fail "$run: run.json not completed"
   echo "ok: $run bit-identical to the serial run"
 }
@@ -34,6 +36,12 @@ for n in 2 3 4; do
 done
 mpirun 2 "$gransph" run "$case_file" --out "$tmp/hybrid" --threads 2 "${sets[@]}"
 same_as_serial hybrid
+
+# 3D: a coarse channel collapse (free-slip side walls) on 3 ranks.
+sets3d=(--set numerics.particle_spacing=0.01 --set case.end_time=0.05 --set case.output_interval=0.025 --quiet)
+"$gransph" run "$src/cases/channel_collapse_3d.toml" --out "$tmp/serial3d" --threads 1 "${sets3d[@]}"
+mpirun 3 "$gransph" run "$src/cases/channel_collapse_3d.toml" --out "$tmp/ranks3_3d" --threads 1 "${sets3d[@]}"
+same_as_serial ranks3_3d serial3d channel_collapse_3d
 
 # Refusals: one message (from rank 0), exit 2, on every rank.
 expect_refusal() {
