@@ -173,12 +173,9 @@ int gransph_main(int argc, char** argv) {
         run_opts.restart = true;
       }
       if (world.parallel()) {
-        const std::string what = run_opts.restart              ? "--restart"
-                                 : c.setup_kind == gransph::Setup::simple_shear ? "simple shear"
-                                                               : "";
-        if (!what.empty())
-          throw gransph::Error(fmt::format("{} runs on one rank only in this version (started with {} ranks): run "
-                                           "it without mpirun", what, world.size()));
+        if (c.setup_kind == gransph::Setup::simple_shear)
+          throw gransph::Error(fmt::format("simple shear runs on one rank only (started with {} ranks): run it "
+                                           "without mpirun", world.size()));
       }
       quiet = quiet || !speaks;
       run_opts.out_dir = out_dir;

@@ -111,15 +111,33 @@ RunRecord record_of(const std::string& status, const RunResult& result, const So
   return r;
 }
 
-// The output folder made ready; on a restart, the newest valid checkpoint in it.
-template <int Dim>
-std::optional<RestartPoint<Dim>> open_output(const Case& c, const RunOptions& options, const fs::path& dir) {
-  if (!options.restart) {
-    prepare_output_folder(dir, c.name, options.overwrite);
-    return std::nullopt;
+// Runs `f` on every rank; under MPI an error of any rank is thrown on all (AllRanksError).
+template <class F>
+void on_all_ranks(const Communicator& comm, F&& f) {
+  std::string error;
+  try {
+    f();
+  } catch (const Error& e) {
+    if (!comm.parallel()) throw;
+    error = e.what();
   }
-  RestartPoint<Dim> r = load_restart_point<Dim>(dir, c, options.on_warning);
-  reopen_output_folder(dir, c.name, r.ck.frames);
+  if (comm.parallel() && !(error = comm.first_error(error)).empty()) throw AllRanksError(error);
+}
+
+// The output folder made ready (by rank 0); on a restart, the newest valid checkpoint in it (read
+// by every rank, before rank 0 removes the frames after it).
+template <int Dim>
+std::optional<RestartPoint<Dim>> open_output(const Case& c, const RunOptions& options, const fs::path& dir,
+                                             const Communicator& comm) {
+  const bool root = comm.rank() == 0;
+  std::optional<RestartPoint<Dim>> r;
+  if (options.restart)
+    on_all_ranks(comm, [&] { r = load_restart_point<Dim>(dir, c, root ? options.on_warning : nullptr); });
+  on_all_ranks(comm, [&] {
+    if (!root) return;
+    if (r) reopen_output_folder(dir, c.name, r->ck.frames);
+    else prepare_output_folder(dir, c.name, options.overwrite);
+  });
   return r;
 }
 
@@ -179,15 +197,7 @@ RunResult run(const Case& c, const RunOptions& options) {
   RunResult result;
   result.out_dir = options.out_dir.empty() ? fs::path("output") / c.name : options.out_dir;
   const fs::path dir = result.out_dir;
-  std::optional<RestartPoint<Dim>> restart;
-  std::string refused;
-  try {
-    if (root) restart = open_output<Dim>(c, options, dir);
-  } catch (const Error& e) {
-    if (!comm.parallel()) throw;
-    refused = e.what();
-  }
-  if (comm.parallel() && !(refused = comm.first_error(refused)).empty()) throw AllRanksError(refused);
+  std::optional<RestartPoint<Dim>> restart = open_output<Dim>(c, options, dir, comm);
   const WallClock wall(restart ? restart->ck.wall_seconds : 0.0);
 
   Solver<Dim> solver(c);
@@ -226,7 +236,7 @@ RunResult run(const Case& c, const RunOptions& options) {
   try {
     record("running");
     if (restart) {
-      output.rewrite();
+      if (root) output.rewrite();
     } else {
       const Particles<Dim>& all = solver.all_particles();
       if (root) output.write(all, solver.time());

@@ -13,12 +13,21 @@ SolverState Solver<Dim>::state() const {
 
 template <int Dim>
 void Solver<Dim>::restore(const SolverState& s, Particles<Dim> particles) {
-  if (slabs_) throw Error("a restart runs on one rank only in this version: run it without mpirun");
+  // Under MPI every rank restores the whole system (in the serial order) and keeps its slab of it.
   const Particles<Dim>& q = particles;
-  if (!(q.consistent() && q.size() == p_.size() && q.n_material == p_.n_material))
+  std::size_t size = p_.size(), n_material = p_.n_material;
+  if (slabs_) {
+    const Communicator& comm = slabs_->comm();
+    long owned = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i) owned += !ghost(i);
+    size = static_cast<std::size_t>(comm.sum(owned));
+    n_material = static_cast<std::size_t>(comm.sum(static_cast<long>(slabs_->owned_material())));
+  }
+  if (!(q.consistent() && q.size() == size && q.n_material == n_material))
     throw Error(fmt::format("cannot restore: {} particles ({} material), this case builds {} ({} material)", q.size(),
-                            q.n_material, p_.size(), p_.n_material));
+                            q.n_material, size, n_material));
   p_ = std::move(particles);
+  if (slabs_) slabs_->distribute(p_);
   time_ = s.time;
   last_dt_ = s.last_dt;
   steps_ = s.steps;

@@ -2,7 +2,7 @@
 # MPI: a small 2D collapse on 2, 3 and 4 ranks (and 2 ranks × 2 threads), and a coarse 3D channel
 # collapse on 3, write the very files the serial run writes — frames, pvd, diagnostics.csv,
 # deposit_profile.csv — byte for byte; the refusals under mpirun say so once and exit 2; a failure
-# stops every rank with the serial run's message.
+# stops every rank with the serial run's message; restarts across rank counts continue bit-identically.
 # Usage: mpi_test.sh GRANSPH SOURCE_DIR MPIEXEC
 set -euo pipefail
 gransph=$1
@@ -43,6 +43,16 @@ sets3d=(--set numerics.particle_spacing=0.01 --set case.end_time=0.05 --set case
 mpirun 3 "$gransph" run "$src/cases/channel_collapse_3d.toml" --out "$tmp/ranks3_3d" --threads 1 "${sets3d[@]}"
 same_as_serial ranks3_3d serial3d channel_collapse_3d
 
+# Restarts: a run stopped at t = 0.015 s and continued to 0.03 s — serial then 3 ranks, 2 ranks then
+# serial — gives the uninterrupted serial run's files (the checkpoints are the serial ones).
+half=(--set case.end_time=0.015 --set case.output_interval=0.005 --quiet)
+"$gransph" run "$case_file" --out "$tmp/restart_a" --threads 1 "${half[@]}"
+mpirun 3 "$gransph" run "$case_file" --restart "$tmp/restart_a" --threads 1 "${sets[@]}"
+same_as_serial restart_a
+mpirun 2 "$gransph" run "$case_file" --out "$tmp/restart_b" --threads 1 "${half[@]}"
+"$gransph" run "$case_file" --restart "$tmp/restart_b" --threads 1 "${sets[@]}"
+same_as_serial restart_b
+
 # Refusals: one message (from rank 0), exit 2, on every rank.
 expect_refusal() {
   local what=$1
@@ -56,7 +66,6 @@ expect_refusal() {
   echo "ok: $what refused: $(grep '^gransph: error:' "$tmp/err")"
 }
 expect_refusal "a folder holding a run" run "$case_file" --out "$tmp/ranks2" "${sets[@]}"
-expect_refusal "--restart" run "$case_file" --restart "$tmp/serial" "${sets[@]}"
 expect_refusal "simple shear" run "$src/cases/simple_shear.toml" --out "$tmp/shear" --quiet
 
 # A failure on whichever rank owns the particle: every rank stops, exit 3, one message — the serial one.
