@@ -28,6 +28,10 @@ const Communicator& Communicator::world() { return world_; }
 
 void Communicator::init(int& argc, char**& argv) {
   if (active_ || !launched_by_mpi()) return;
+  // hwloc's OpenGL plugin (loaded by MPI_Init to map the machine) opens X displays :0, :1, … to
+  // find GPUs, and an X server that goes away meanwhile kills the rank (XIO fatal error): gransph
+  // needs no GPU. (A user's own HWLOC_COMPONENTS wins.)
+  setenv("HWLOC_COMPONENTS", "-gl", 0);
   MPI_Init(&argc, &argv);
   active_ = true;
   MPI_Comm_rank(MPI_COMM_WORLD, &world_.rank_);

@@ -106,7 +106,7 @@ template <int Dim>
 StepLimits Solver<Dim>::step_limits() const {
   const std::size_t n = p_.n_material;
   double umax2 = 0.0, amax2 = 0.0, eta_max = 0.0;
-  const std::uint8_t* ghost = slabs_ ? slabs_->ghost().data() : nullptr;
+  const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for reduction(max : umax2, amax2, eta_max)
   for (std::size_t a = 0; a < n; ++a) {
     if (ghost && ghost[a]) continue;
@@ -159,8 +159,10 @@ void Solver<Dim>::kick_drift(double dt) {
     Stopwatch sw{timers_.integration};
     // Kick (half) and drift (METHOD.md §4: kick–drift–kick leapfrog)
     const std::size_t n = p_.n_material;
+    const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for
     for (std::size_t a = 0; a < n; ++a) {
+      if (ghost && ghost[a]) continue;
       p_.u[a] += 0.5 * dt * p_.a[a];
       p_.x[a] += dt * p_.u[a];
     }
@@ -229,8 +231,10 @@ template <int Dim>
 void Solver<Dim>::kick(double dt) {
   Stopwatch sw{timers_.integration};
   const std::size_t n = p_.n_material;
+  const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for
-  for (std::size_t a = 0; a < n; ++a) p_.u[a] += 0.5 * dt * p_.a[a];
+  for (std::size_t a = 0; a < n; ++a)
+    if (!(ghost && ghost[a])) p_.u[a] += 0.5 * dt * p_.a[a];
 }
 
 template <int Dim>
@@ -251,8 +255,10 @@ void Solver<Dim>::boundary_velocity() {
   // Dummy velocity from the Shepard-interpolated material velocity ũ (Adami et al. 2012):
   // no-slip (and friction) u_d = −ũ, free-slip u_d = ũ mirrored in the wall.
   const std::size_t n = p_.n_material, N = p_.size();
+  const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for schedule(static)
   for (std::size_t d = n; d < N; ++d) {
+    if (ghost && ghost[d]) continue;
     V sum = V::Zero();
     double wsum = 0.0;
     for (auto q = nbr_.begin(d); q < nbr_.end(d); ++q) {
@@ -287,8 +293,10 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
   const double zeta_hc = case_data_.stress_diffusion * h_ * c_p_, eps = 0.01 * h_ * h_;
   const auto& volume = volume_;
   auto& sigma_new = sigma_new_;
+  const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
+    if (ghost && ghost[a]) continue;
     M grad_u = M::Zero(), A = M::Zero();
     Tensor3 laplace_sigma = Tensor3::Zero();
     double drho = 0.0;
@@ -366,13 +374,13 @@ void Solver<Dim>::stress_update(double dt) {
       summation_density_, corrected_gradient_, stress_diffusion);
   // Density and stress after every particle has read its neighbours' old values (I&G 1).
   std::size_t bad = n;
-  const std::uint8_t* ghost = slabs_ ? slabs_->ghost().data() : nullptr;
+  const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for reduction(min : bad)
   for (std::size_t a = 0; a < n; ++a) {
+    if (ghost && ghost[a]) continue;
     if (stress_diffusion) p_.sigma[a] = sigma_new[a];
     p_.rho[a] += dt * drho_dt_[a];
     const double ratio = p_.rho[a] / rho0_;
-    if (ghost && ghost[a]) continue;  // its owner checks it
     if (!(ratio > 0.5 && ratio < 2.0) || !p_.sigma[a].allFinite()) bad = std::min(bad, a);
   }
   std::string message;
@@ -397,8 +405,10 @@ void Solver<Dim>::boundary_stress() {
   // so the wall carries no shear traction.
   const std::size_t n = p_.n_material, N = p_.size();
   const V g = gravity_;
+  const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for schedule(static)
   for (std::size_t d = n; d < N; ++d) {
+    if (ghost && ghost[d]) continue;
     Tensor3 sum = Tensor3::Zero();
     double wsum = 0.0, head = 0.0;
     for (auto q = nbr_.begin(d); q < nbr_.end(d); ++q) {
@@ -467,8 +477,10 @@ void Solver<Dim>::momentum() {
   const double eps = 0.01 * h_ * h_;
   const double av_alpha = case_data_.av_alpha, av_beta = case_data_.av_beta;
   const auto& s_rho2 = s_rho2_;
+  const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
+    if (ghost && ghost[a]) continue;
     V acc = V::Zero(), bed = V::Zero(), bed_normal = V::Zero();
     const V xa = p_.x[a], ua = p_.u[a];
     const M s_a = s_rho2[a];
@@ -536,7 +548,7 @@ void Solver<Dim>::check_domain() const {
   const std::size_t n = p_.n_material;
   std::size_t bad = n;
   const Domain& d = domain_;
-  const std::uint8_t* ghost = slabs_ ? slabs_->ghost().data() : nullptr;
+  const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for reduction(min : bad)
   for (std::size_t a = 0; a < n; ++a) {
     if (ghost && ghost[a]) continue;  // its owner checks it

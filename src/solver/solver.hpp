@@ -73,6 +73,9 @@ class Solver {
   // elsewhere; every rank must call it).
   const Particles<Dim>& all_particles();
   bool ghost(std::size_t i) const { return slabs_ && slabs_->ghost()[i]; }
+  // Per particle, whether it is a ghost (nullptr: no ghosts). The phases compute owned particles
+  // only: a ghost's values come from its owner.
+  const std::uint8_t* ghosts() const { return slabs_ ? slabs_->ghost().data() : nullptr; }
   const Case& case_() const { return case_data_; }
   const Material& material() const { return material_; }
   const Kernel& kernel() const { return kernel_; }

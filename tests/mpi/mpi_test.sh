@@ -9,6 +9,7 @@ gransph=$1
 src=$2
 mpiexec=$3
 tmp=$(mktemp -d)
+export HWLOC_COMPONENTS=-gl  # the launcher's hwloc: no probing of X displays for GPUs (communicator.cpp)
 trap 'rm -rf "$tmp"' EXIT
 # CI runs as root in a container; --oversubscribe: more ranks than cores.
 mpirun() { "$mpiexec" --oversubscribe --allow-run-as-root -n "$@"; }
