@@ -196,7 +196,7 @@ void Solver<Dim>::neighbours() {
 // neighbours() under MPI: at a build of the candidates (some particle moved skin/2, or the periodic
 // reorder) the owned particles migrate and the ghosts are made anew; else the ghosts' positions.
 template <int Dim>
-void Solver<Dim>::parallel_neighbours() {
+void Solver<Dim>::parallel_neighbours() try {
   const int every = case_data_.reorder_interval;
   const bool reorder = every > 0 && steps_ > 0 && steps_ % every == 0;
   // Sooner than the list's own 0.49 skin: then the list never rebuilds on its own between migrations.
@@ -212,6 +212,10 @@ void Solver<Dim>::parallel_neighbours() {
     forward({"x"}, Ghosts::material);
     update_neighbours();
   }
+} catch (const SimulationError& e) {
+  // The list's own checks (a position not finite, a particle flown far) are this rank's alone,
+  // after the domain check every rank made together: stop them all rather than leave them waiting.
+  slabs_->comm().abort(std::string("simulation failed: ") + e.what(), 3);
 }
 
 template <int Dim>
