@@ -11,6 +11,7 @@ packages=(
   catch2 libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   ffmpeg
   xvfb  # an X server for the ParaView script's test (Debian's ParaView renders through X only)
+  libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
 )
 missing=()
