@@ -608,7 +608,9 @@ void Scene::set_bed_frame(double degrees, const std::string& caption, int panel)
   // side by side, the left panels' frames left of the bar, right of the scale bar.
   const bool last = panel + 1 == static_cast<int>(s.panels.size());
   const double right_end = last ? s.width : 0.25 * s.width;
-  const double ox = right_end - side_margin * h - 1.3 * arm, oy = 0.06 * h;
+  // Raised on steep beds, so that the label at the tip of s stays in the picture.
+  const double ox = right_end - side_margin * h - 1.3 * arm,
+               oy = 0.06 * h + std::max(0.0, 1.22 * arm * std::sin(th) - 0.045 * h);
   const std::array<double, 2> along{std::cos(th), -std::sin(th)}, normal{std::sin(th), std::cos(th)};
   vtkNew<vtkPoints> pts;
   vtkNew<vtkCellArray> cells;
