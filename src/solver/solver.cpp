@@ -375,12 +375,15 @@ void Solver<Dim>::accelerations() {
   const bool artificial = diffusion_.model == Diffusion::artificial_viscosity;
   const bool contact = case_data_.contact_threshold > 0.0;
   const double contact_threshold = case_data_.contact_threshold;
-  // In-plane σ/ρ² of every particle, read by all its neighbours.
+  // In-plane σ/ρ² and V = m/ρ (of the updated ρ) of every particle, read by all its neighbours.
   s_rho2_.resize(p_.size());
+  volume_.resize(p_.size());
   auto& s_rho2 = s_rho2_;
+  auto& volume = volume_;
 #pragma omp parallel for
   for (std::size_t i = 0; i < p_.size(); ++i) {
     s_rho2[i] = in_space<Dim>(p_.sigma[i]) / (p_.rho[i] * p_.rho[i]);
+    volume[i] = p_.mass[i] / p_.rho[i];
     // Contact pressure K (ρ/ρ₀ − 1 − threshold)₊: stress-free particles (tension cut) have
     // nothing else that keeps them apart, and would clump at free surfaces and cracks.
     if (i < n && contact) {
@@ -403,12 +406,13 @@ void Solver<Dim>::momentum() {
   const double eps = 0.01 * h_ * h_;
   const double av_alpha = case_data_.av_alpha, av_beta = case_data_.av_beta;
   const auto& s_rho2 = s_rho2_;
+  const auto& volume = volume_;
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     V acc = V::Zero(), bed = V::Zero(), bed_normal = V::Zero();
     const V xa = p_.x[a], ua = p_.u[a];
     const M s_a = s_rho2[a];
-    const double rho_a = p_.rho[a], eta_a = p_.eta[a];
+    const double rho_a = p_.rho[a], eta_a = p_.eta[a], inv_rho_a = 1.0 / rho_a;
     // The force per unit mass from neighbour b (pair q), whose η is eta_b.
     auto force = [&](std::uint32_t q, std::uint32_t b, double eta_b) {
       const V x_ab = xa - p_.x[b];
@@ -420,8 +424,9 @@ void Solver<Dim>::momentum() {
       const V u_ab = ua - p_.u[b];
       const double r2 = x_ab.squaredNorm();
       if constexpr (Viscous) {
-        // (1/ρ ∇·(η∇u))_a, Morris et al. (1997): Σ m_b (η_a+η_b)/(ρ_aρ_b) (x_ab·∇W)/(r²+0.01h²) u_ab
-        f += (m_b * (eta_a + eta_b) / (rho_a * p_.rho[b]) * F * r2 / (r2 + eps)) * u_ab;
+        // (1/ρ ∇·(η∇u))_a, Morris et al. (1997): Σ m_b (η_a+η_b)/(ρ_aρ_b) (x_ab·∇W)/(r²+0.01h²) u_ab,
+        // with m_b/ρ_b = V_b and 1/ρ_a made once: one division per pair.
+        f += (volume[b] * (eta_a + eta_b) * inv_rho_a * F * r2 / (r2 + eps)) * u_ab;
       } else if constexpr (Artificial) {
         const double ux = u_ab.dot(x_ab);
         if (ux < 0.0) {

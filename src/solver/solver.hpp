@@ -122,7 +122,7 @@ class Solver {
   long steps_ = 0;
   std::vector<double> drho_dt_;
   std::vector<M> s_rho2_;  // σ/ρ² in the dimension's space per particle, scratch of accelerations()
-  std::vector<double> volume_;           // m/ρ per particle, scratch of stress_update()
+  std::vector<double> volume_;           // m/ρ per particle, scratch of stress_update() and accelerations()
   std::vector<Tensor3> sigma_new_;       // updated stress, scratch of stress_update()
   std::vector<std::uint32_t> order_;     // scratch of the periodic reorder
   std::vector<double> reorder_scratch_;  // scratch of Particles::reorder
