@@ -27,8 +27,9 @@ std::string to_string(Diffusion d) {
   return "?";
 }
 
-double diffusion_coefficient(const DiffusionParameters& p, const DruckerPrager& m,
-                             const Tensor3& sigma, const Tensor3& strain_rate, double eta0) {
+template <int Dim>
+double diffusion_coefficient(const DiffusionParameters& p, const DruckerPrager& m, const Tensor3& sigma,
+                             const Mat<Dim>& strain_rate, double eta0) {
   switch (p.model) {
     case Diffusion::none:
     case Diffusion::artificial_viscosity: return 0.0;
@@ -36,7 +37,7 @@ double diffusion_coefficient(const DiffusionParameters& p, const DruckerPrager& 
     case Diffusion::dp:
     case Diffusion::mc: break;
   }
-  const double rate = strain_rate_norm(strain_rate);  // |ε̇| = √(½ ε̇:ε̇)
+  const double rate = strain_rate_norm<Dim>(strain_rate);  // |ε̇| = √(½ ε̇:ε̇)
   double yield_stress;
   if (p.model == Diffusion::dp) {
     yield_stress = m.yield_stress(sigma);  // (I&G 15), with cohesion
@@ -48,5 +49,10 @@ double diffusion_coefficient(const DiffusionParameters& p, const DruckerPrager& 
   if (!(rate > 0.0)) return p.eta_max;
   return std::clamp(yield_stress / (2.0 * rate), p.eta_min, p.eta_max);
 }
+
+template double diffusion_coefficient<2>(const DiffusionParameters&, const DruckerPrager&, const Tensor3&,
+                                         const Mat<2>&, double);
+template double diffusion_coefficient<3>(const DiffusionParameters&, const DruckerPrager&, const Tensor3&,
+                                         const Mat<3>&, double);
 
 }  // namespace gransph

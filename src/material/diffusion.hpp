@@ -19,8 +19,14 @@ struct DiffusionParameters {
   int dimension = 2;                    // mc: the in-plane mean stress in 2D, −I₁/3 in 3D
 };
 
-// η for one particle. eta0 = μ_e Δt (Hooke's own diffusion, I&G 13).
-double diffusion_coefficient(const DiffusionParameters& p, const DruckerPrager& m,
-                             const Tensor3& sigma, const Tensor3& strain_rate, double eta0);
+// η for one particle. eta0 = μ_e Δt (Hooke's own diffusion, I&G 13). ε̇ of the dimension (as the
+// stress update takes it), or 3×3.
+template <int Dim>
+double diffusion_coefficient(const DiffusionParameters& p, const DruckerPrager& m, const Tensor3& sigma,
+                             const Mat<Dim>& strain_rate, double eta0);
+inline double diffusion_coefficient(const DiffusionParameters& p, const DruckerPrager& m, const Tensor3& sigma,
+                                    const Tensor3& strain_rate, double eta0) {
+  return diffusion_coefficient<3>(p, m, sigma, strain_rate, eta0);
+}
 
 }  // namespace gransph

@@ -42,18 +42,27 @@ double yield_function(const DruckerPrager& m, const Tensor3& sigma) {
   return std::sqrt(v.J2) + m.alpha_phi * v.I1 - m.kappa;
 }
 
-double plastic_multiplier(const DruckerPrager& m, const Tensor3& sigma, const Tensor3& strain_rate) {
-  const Invariants v = invariants(sigma);
+namespace {
+// λ̇ of I&G 9 from the invariants v of σ (made once per update).
+template <int Dim>
+double plastic_multiplier_of(const DruckerPrager& m, const Invariants& v, const Mat<Dim>& strain_rate) {
   const double sqrtJ2 = std::sqrt(v.J2);
   const double scale = m.kappa - m.alpha_phi * v.I1;  // √J₂ on the cone
   if (sqrtJ2 <= 1e-12 * std::abs(scale) || scale <= 0.0) return 0.0;
   const double f = sqrtJ2 + m.alpha_phi * v.I1 - m.kappa;
   if (f < -1e-9 * scale) return 0.0;  // inside the cone: elastic
-  const double numerator =
-      3.0 * m.K * m.alpha_phi * strain_rate.trace() + (m.G / sqrtJ2) * (v.s.cwiseProduct(strain_rate)).sum();
+  // s:ε̇ over the dimension's components (ε̇'s others are zero)
+  const double s_rate = v.s.template topLeftCorner<Dim, Dim>().cwiseProduct(strain_rate).sum();
+  const double numerator = 3.0 * m.K * m.alpha_phi * strain_rate.trace() + (m.G / sqrtJ2) * s_rate;
   const double denominator = 9.0 * m.K * m.alpha_phi * m.alpha_psi + m.G;
   const double lambda_dot = numerator / denominator;  // (I&G 9)
   return lambda_dot > 0.0 ? lambda_dot : 0.0;        // unloading is elastic
+}
+}  // namespace
+
+template <int Dim>
+double plastic_multiplier(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate) {
+  return plastic_multiplier_of<Dim>(m, invariants(sigma), strain_rate);
 }
 
 namespace {
@@ -83,16 +92,21 @@ double return_to_yield(const DruckerPrager& m, Tensor3& sigma) {
   return (1.0 - r) * sqrtJ2 / (std::sqrt(3.0) * m.G);
 }
 
-StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Tensor3& strain_rate,
-                           const Tensor3& spin, double dt, const Tensor3& extra_rate) {
+template <int Dim>
+StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
+                           const Mat<Dim>& spin, double dt, const Tensor3& extra_rate) {
   const Tensor3 I = Tensor3::Identity();
-  // Elastic trial rate with the Jaumann terms (I&G 3)
-  Tensor3 rate = spin * sigma - sigma * spin + m.lambda_e * strain_rate.trace() * I + 2.0 * m.G * strain_rate +
-                 extra_rate;
+  // Elastic trial rate with the Jaumann terms (I&G 3): ωσ − σω and 2μ_e ε̇ on the dimension's block
+  // (plane strain: ω, ε̇ and σ's out-of-plane shear are zero, so the rest of ωσ − σω is).
+  const Mat<Dim> sigma_d = sigma.template topLeftCorner<Dim, Dim>();
+  Tensor3 rate = embed<Dim>(Mat<Dim>(spin * sigma_d - sigma_d * spin));
+  rate.diagonal().array() += m.lambda_e * strain_rate.trace();
+  rate.template topLeftCorner<Dim, Dim>() += 2.0 * m.G * strain_rate;
+  rate += extra_rate;
   double dplastic = 0.0;
-  const double lambda_dot = plastic_multiplier(m, sigma, strain_rate);
+  const Invariants v = invariants(sigma);
+  const double lambda_dot = plastic_multiplier_of<Dim>(m, v, strain_rate);
   if (lambda_dot > 0.0) {
-    const Invariants v = invariants(sigma);
     const double sqrtJ2 = std::sqrt(v.J2);
     // λ_e tr(∂g/∂σ) I + 2μ_e ∂g/∂σ = 3K α_ψ I + (G/√J₂) s
     rate -= lambda_dot * (3.0 * m.K * m.alpha_psi * I + (m.G / sqrtJ2) * v.s);
@@ -105,10 +119,22 @@ StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const T
   return out;
 }
 
-StressUpdate DruckerPrager::update(const Tensor3& sigma, const Tensor3& strain_rate, const Tensor3& spin, double dt,
-                                   const Tensor3& extra_rate) const {
-  return update_stress(*this, sigma, strain_rate, spin, dt, extra_rate);
+template <int Dim>
+StressUpdate DruckerPrager::update(const Tensor3& sigma, const Mat<Dim>& strain_rate, const Mat<Dim>& spin,
+                                   double dt, const Tensor3& extra_rate) const {
+  return update_stress<Dim>(*this, sigma, strain_rate, spin, dt, extra_rate);
 }
+
+template StressUpdate update_stress<2>(const DruckerPrager&, const Tensor3&, const Mat<2>&, const Mat<2>&, double,
+                                       const Tensor3&);
+template StressUpdate update_stress<3>(const DruckerPrager&, const Tensor3&, const Mat<3>&, const Mat<3>&, double,
+                                       const Tensor3&);
+template double plastic_multiplier<2>(const DruckerPrager&, const Tensor3&, const Mat<2>&);
+template double plastic_multiplier<3>(const DruckerPrager&, const Tensor3&, const Mat<3>&);
+template StressUpdate DruckerPrager::update<2>(const Tensor3&, const Mat<2>&, const Mat<2>&, double,
+                                               const Tensor3&) const;
+template StressUpdate DruckerPrager::update<3>(const Tensor3&, const Mat<3>&, const Mat<3>&, double,
+                                               const Tensor3&) const;
 
 double DruckerPrager::yield_stress(const Tensor3& sigma) const {
   const double p_I = std::max(-sigma.trace(), 0.0);  // p_I = −I₁ (compression)

@@ -18,8 +18,10 @@ struct DruckerPrager {
   static DruckerPrager from_parameters(double E, double nu, double friction_deg,
                                        double dilatancy_deg, double cohesion);
 
-  // The material seam (material/material.hpp), defined below.
-  struct StressUpdate update(const Tensor3& sigma, const Tensor3& strain_rate, const Tensor3& spin, double dt,
+  // The material seam (material/material.hpp), defined below. ε̇ and ω of the dimension: in 2D the
+  // in-plane tensors (plane strain: their z components are zero).
+  template <int Dim>
+  struct StressUpdate update(const Tensor3& sigma, const Mat<Dim>& strain_rate, const Mat<Dim>& spin, double dt,
                              const Tensor3& extra_rate) const;
   double yield_stress(const Tensor3& sigma) const;  // κ + α_φ p_I, p_I = max(−I₁, 0) (I&G 15)
   void limit_wall_contact(Tensor3& sigma) const;    // tension cut at I₁ = 0, then the cone
@@ -52,19 +54,23 @@ struct StressUpdate {
 // One explicit step of the Jaumann stress rate with the plastic multiplier (I&G 3, 9), followed by
 // the tension-cracking and return-to-yield-surface corrections of Bui et al. (2008).
 // `extra_rate` is a stress rate added to the elastic trial (e.g. the stress diffusion), before the
-// corrections.
-StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Tensor3& strain_rate,
-                           const Tensor3& spin, double dt, const Tensor3& extra_rate = Tensor3::Zero());
+// corrections. ε̇ and ω are Dim×Dim: in 2D (plane strain, σ_xz = σ_yz = 0) the Jaumann terms and
+// 2μ_e ε̇ act on the in-plane block only, σ_zz through the λ_e tr ε̇ and plastic terms; no 3×3 products.
+template <int Dim>
+StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
+                           const Mat<Dim>& spin, double dt, const Tensor3& extra_rate = Tensor3::Zero());
 
 // Plastic multiplier λ̇ (I&G 9): zero when elastic or unloading.
-double plastic_multiplier(const DruckerPrager& m, const Tensor3& sigma, const Tensor3& strain_rate);
+template <int Dim>
+double plastic_multiplier(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate);
 
 // Corrections; each returns the Δε̄_p it implies.
 double tension_crack(const DruckerPrager& m, Tensor3& sigma);
 double return_to_yield(const DruckerPrager& m, Tensor3& sigma);
 
 // |ε̇| = √(½ ε̇:ε̇)
-inline double strain_rate_norm(const Tensor3& strain_rate) {
+template <int Dim>
+inline double strain_rate_norm(const Mat<Dim>& strain_rate) {
   return std::sqrt(0.5 * strain_rate.squaredNorm());
 }
 

@@ -278,15 +278,16 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
     // Kernel-gradient correction: exact for a linear velocity field, where A is well conditioned.
     if constexpr (Corrected)
       if (A.determinant() > 0.25) grad_u = grad_u * A.inverse();
-    const Tensor3 strain_rate = embed<Dim>(0.5 * (grad_u + grad_u.transpose()));  // (I&G 4)
-    const Tensor3 spin = embed<Dim>(0.5 * (grad_u - grad_u.transpose()));         // (I&G 5)
+    // Of the dimension (plane strain in 2D: the z components are zero).
+    const M strain_rate = 0.5 * (grad_u + grad_u.transpose());  // (I&G 4)
+    const M spin = 0.5 * (grad_u - grad_u.transpose());         // (I&G 5)
     // Stress diffusion ζ h c_p ∇²σ (Feng et al. 2021, as GeoDualSPHysics and SPHinXsys) joins the
     // elastic trial, before the corrections.
-    const StressUpdate s = material_.update(sigma_a, strain_rate, spin, dt, zeta_hc * laplace_sigma);
+    const StressUpdate s = material_.template update<Dim>(sigma_a, strain_rate, spin, dt, zeta_hc * laplace_sigma);
     // With the stress diffusion the neighbours still read the old σ_a: written back below.
     (StressDiffusion ? sigma_new[a] : p_.sigma[a]) = s.sigma;
     p_.plastic_strain[a] += s.plastic_strain_increment;
-    p_.eta[a] = diffusion_coefficient(diffusion_, material_, s.sigma, strain_rate, eta0);
+    p_.eta[a] = diffusion_coefficient<Dim>(diffusion_, material_, s.sigma, strain_rate, eta0);
   }
 }
 
