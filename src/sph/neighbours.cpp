@@ -143,42 +143,54 @@ void NeighbourList<Dim>::refresh(const std::vector<V>& x, const Kernel& kernel, 
   wall_begin_.resize(n);
   mass_sum_.resize(mass ? n_material : 0);
   std::size_t pairs = 0;
+  // Raw pointers: the stores to j and value would otherwise make the compiler reload the vectors'
+  // data (they might alias) on every candidate.
+  const std::uint32_t* const candidate = candidate_.data();
+  std::uint32_t* const j = j_.data();
+  double* const value_of_pair = value_.data();
+  const V* const xp = x.data();
   // Row i's in-support pairs with value(jj, r) each (a row of one kind: no test per pair); returns
   // their count.
-  auto filter = [&](std::size_t i, auto&& value) {
-    const V xi = x[i];
-    std::uint32_t p = offset_[i], material = 0;
-    for (std::uint32_t k = offset_[i]; k < offset_[i + 1]; ++k) {
-      const std::uint32_t jj = candidate_[k];
-      const double r2 = (xi - x[jj]).squaredNorm();
+  auto filter = [&, r2max, n_material](std::size_t i, auto&& value) {
+    const V xi = xp[i];
+    const std::uint32_t first = offset_[i], last = offset_[i + 1];
+    std::uint32_t p = first, material = 0;
+    for (std::uint32_t k = first; k < last; ++k) {
+      const std::uint32_t jj = candidate[k];
+      const double r2 = (xi - xp[jj]).squaredNorm();
       if (r2 < r2max) {
-        j_[p] = jj;
-        value_[p] = value(jj, std::sqrt(r2));
+        j[p] = jj;
+        value_of_pair[p] = value(jj, std::sqrt(r2));
         ++p;
         material += jj < n_material;
       }
     }
     end_[i] = p;
-    wall_begin_[i] = offset_[i] + material;
-    return p - offset_[i];
+    wall_begin_[i] = first + material;
+    return p - first;
   };
-  // The kernel's type as a template argument: chosen once, not per pair.
+  const double* const m = mass ? mass->data() : nullptr;
+  // The kernel's type as a template argument: chosen once, not per pair. Each thread works with its
+  // own copy of the kernel, which the stores cannot alias (no reload of h, norm per pair).
   auto rows = [&](auto type) {
     constexpr KernelType T = decltype(type)::value;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i >= first_W) {
-        pairs += filter(i, [&](std::uint32_t, double r) { return kernel.template W<T>(r); });
-      } else if (mass && i < n_material) {
-        const std::vector<double>& m = *mass;
-        double sum = m[i] * W0;
-        pairs += filter(i, [&](std::uint32_t jj, double r) {
-          sum += m[jj] * kernel.template W<T>(r);
-          return kernel.template gradient_factor<T>(r);
-        });
-        mass_sum_[i] = sum;
-      } else {
-        pairs += filter(i, [&](std::uint32_t, double r) { return kernel.template gradient_factor<T>(r); });
+#pragma omp parallel reduction(+ : pairs)
+    {
+      const Kernel k = kernel;
+#pragma omp for schedule(dynamic, 256)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (i >= first_W) {
+          pairs += filter(i, [&](std::uint32_t, double r) { return k.template W<T>(r); });
+        } else if (m && i < n_material) {
+          double sum = m[i] * W0;
+          pairs += filter(i, [&](std::uint32_t jj, double r) {
+            sum += m[jj] * k.template W<T>(r);
+            return k.template gradient_factor<T>(r);
+          });
+          mass_sum_[i] = sum;
+        } else {
+          pairs += filter(i, [&](std::uint32_t, double r) { return k.template gradient_factor<T>(r); });
+        }
       }
     }
   };
