@@ -32,15 +32,17 @@ inline Mat<Dim> in_space(const Tensor3& t) {
   return t.template topLeftCorner<Dim, Dim>();
 }
 
-// m += u vᵀ and m −= u vᵀ, column by column: the same products u_i v_j as Eigen's outer product,
+// m += u vᵀ, column by column: the same products u_i v_j as Eigen's outer product,
 // which the compiler does not always inline (a call per pair in the pair sums).
 template <int Dim>
 inline void add_outer(Mat<Dim>& m, const Vec<Dim>& u, const Vec<Dim>& v) {
   for (int j = 0; j < Dim; ++j) m.col(j) += v[j] * u;
 }
+// The upper triangle (i ≤ j) of m −= u vᵀ alone: for a sum of outer products known to be symmetric.
 template <int Dim>
-inline void sub_outer(Mat<Dim>& m, const Vec<Dim>& u, const Vec<Dim>& v) {
-  for (int j = 0; j < Dim; ++j) m.col(j) -= v[j] * u;
+inline void sub_outer_upper(Mat<Dim>& m, const Vec<Dim>& u, const Vec<Dim>& v) {
+  for (int j = 0; j < Dim; ++j)
+    for (int i = 0; i <= j; ++i) m(i, j) -= u[i] * v[j];
 }
 
 }  // namespace gransph

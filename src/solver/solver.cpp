@@ -247,8 +247,10 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
       const V gradW = F * x_ab;
       const V du = p_.u[b] - ua;
       const double V_b = volume[b];
-      add_outer<Dim>(grad_u, V_b * du, gradW);               // grad_u += V_b du ⊗ ∇W
-      if constexpr (Corrected) sub_outer<Dim>(A, V_b * x_ab, gradW);  // A −= V_b x_ab ⊗ ∇W
+      const V V_gradW = (V_b * F) * x_ab;  // V_b ∇W
+      add_outer<Dim>(grad_u, du, V_gradW);  // grad_u += du ⊗ V_b ∇W
+      // A −= x_ab ⊗ V_b ∇W = V_b F x_ab x_abᵀ: symmetric, its upper triangle only (filled below)
+      if constexpr (Corrected) sub_outer_upper<Dim>(A, x_ab, V_gradW);
       if constexpr (StressDiffusion) {
         // ∇²σ_a ≈ 2 Σ_b V_b (σ_a − σ_b − Δσ_static)(x_ab·∇W)/(r² + 0.01h²) on the dynamic part: the
         // hydrostatic difference Δσ_static = −ρ₀ (g·x_ab) I is removed, so a geostatic state is left
@@ -276,8 +278,10 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
     }
     drho_dt_[a] = drho;
     // Kernel-gradient correction: exact for a linear velocity field, where A is well conditioned.
-    if constexpr (Corrected)
+    if constexpr (Corrected) {
+      A.template triangularView<Eigen::StrictlyLower>() = A.transpose();
       if (A.determinant() > 0.25) grad_u = grad_u * A.inverse();
+    }
     // Of the dimension (plane strain in 2D: the z components are zero).
     const M strain_rate = 0.5 * (grad_u + grad_u.transpose());  // (I&G 4)
     const M spin = 0.5 * (grad_u - grad_u.transpose());         // (I&G 5)
