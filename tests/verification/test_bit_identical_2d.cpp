@@ -1,9 +1,10 @@
 // 2D results are a fixed point of refactoring: each shipped 2D case (and the options the step
 // branches on) advanced a few hundred steps gives exactly the state the solver gave before the
 // architecture of issue 11 (dimension as a template, phases, field registry, material seam, bed).
-// The reference hashes were printed by the solver at commit 717f8fc; where the physics changes on
-// purpose, regenerate them (GRANSPH_PRINT_STATE_HASH=1 prints the new values) and say so in the
-// commit. Frames are a function of this state, so equal hashes mean bit-identical frames.
+// The reference hashes were printed by the solver at commit 717f8fc, then again after issue 14's
+// second part regrouped floating-point operations (round-off only: see its commit); where the
+// physics or the round-off changes on purpose, regenerate them (GRANSPH_PRINT_STATE_HASH=1 prints the
+// new values) and say so in the commit. Frames are a function of this state, so equal hashes mean bit-identical frames.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -64,19 +65,19 @@ TEST_CASE("2D runs are bit-identical to the solver before the refactor", "[regre
   const bool print = std::getenv("GRANSPH_PRINT_STATE_HASH") != nullptr;
   // Coarse spacings keep each variant to a second or two; 600 steps pass six reorders.
   const std::vector<Variant> variants = {
-      {"inclined_collapse.toml", {}, 600, 0x27f3404a68528273ull},
+      {"inclined_collapse.toml", {}, 600, 0x26e8095a0125e470ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "friction"},
-                                  {"numerics.diffusion", "none"}}, 600, 0x6317293f94f963afull},
+                                  {"numerics.diffusion", "none"}}, 600, 0x106f134ce9b68c06ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "free-slip"},
                                   {"numerics.diffusion", "artificial_viscosity"}, {"numerics.kernel", "wendland_c2"}},
-       600, 0x5d4f79f4ef55eff2ull},
+       600, 0x2f1db59f584447b9ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"numerics.density", "continuity"},
                                   {"numerics.velocity_gradient", "standard"}, {"numerics.diffusion", "mc"},
                                   {"numerics.stress_diffusion", "0.1"}, {"material.cohesion", "200"}},
-       600, 0xeb6415076ce2aaa1ull},
-      {"column_collapse_bui2008.toml", {{"numerics.particle_spacing", "0.005"}}, 600, 0xace10cf60b231a49ull},
-      {"simple_shear.toml", {}, 600, 0xc5cc122cfca794a7ull},
-      {"validation/block_slope_35_granular.toml", {{"numerics.particle_spacing", "0.004"}}, 600, 0xb396bdb7137e3566ull},
+       600, 0x1259d516712acb6eull},
+      {"column_collapse_bui2008.toml", {{"numerics.particle_spacing", "0.005"}}, 600, 0x1cae42e9d1d01198ull},
+      {"simple_shear.toml", {}, 600, 0xf9a998800df7127cull},
+      {"validation/block_slope_35_granular.toml", {{"numerics.particle_spacing", "0.004"}}, 600, 0x80668c161a5fc70aull},
   };
   for (const auto& v : variants) {
     std::string label = v.file;
