@@ -1,6 +1,7 @@
 #include "solver/solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -442,7 +443,41 @@ void Solver<Dim>::momentum() {
       }
       return f;
     };
-    for (auto q = nbr_.begin(a); q < nbr_.wall_begin(a); ++q) {
+    auto q = nbr_.begin(a);
+    const auto wall = nbr_.wall_begin(a);
+    if constexpr (!Artificial) {
+      // Material neighbours two at a time: each quantity of the two pairs side by side in one
+      // packed register (lanes 0 and 1, component by component: structure of arrays), the same
+      // terms as force() below; the two lanes' partial sums are added at the end.
+      using L = Eigen::Array2d;
+      std::array<L, Dim> acc2;
+      acc2.fill(L::Zero());
+      for (; q + 1 < wall; q += 2) {
+        const auto b0 = nbr_.j(q), b1 = nbr_.j(q + 1);
+        const L F(nbr_.F(q), nbr_.F(q + 1));
+        std::array<L, Dim> x_ab, gradW;
+        for (int k = 0; k < Dim; ++k) {
+          x_ab[k] = xa[k] - L(p_.x[b0][k], p_.x[b1][k]);
+          gradW[k] = F * x_ab[k];
+        }
+        L r2 = x_ab[0] * x_ab[0];
+        for (int k = 1; k < Dim; ++k) r2 += x_ab[k] * x_ab[k];
+        const L m_b(p_.mass[b0], p_.mass[b1]);
+        L viscous = L::Zero();  // the Morris coefficient of u_ab (see force())
+        if constexpr (Viscous)
+          viscous = L(volume[b0], volume[b1]) * (eta_a + L(p_.eta[b0], p_.eta[b1])) * inv_rho_a * F * r2 / (r2 + eps);
+        for (int i = 0; i < Dim; ++i) {
+          // ((σ_a/ρ_a² + σ_b/ρ_b²)·∇_a W_ab)_i
+          auto s_ab = [&](int k) -> L { return s_a(i, k) + L(s_rho2[b0](i, k), s_rho2[b1](i, k)); };
+          L s_gradW = s_ab(0) * gradW[0];
+          for (int k = 1; k < Dim; ++k) s_gradW += s_ab(k) * gradW[k];
+          acc2[i] += m_b * s_gradW;
+          if constexpr (Viscous) acc2[i] += viscous * (ua[i] - L(p_.u[b0][i], p_.u[b1][i]));
+        }
+      }
+      for (int i = 0; i < Dim; ++i) acc[i] = acc2[i][0] + acc2[i][1];
+    }
+    for (; q < wall; ++q) {  // the last of an odd count (or all, with the artificial viscosity)
       const auto b = nbr_.j(q);
       acc += force(q, b, p_.eta[b]);
     }
