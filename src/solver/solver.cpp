@@ -266,8 +266,35 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
       // (The simple-shear frame moves with the prescribed field: its velocity is its own.)
       if constexpr (!Summation) drho -= p_.mass[b] * (!wall || moving_walls ? du : V(-ua)).dot(gradW);
     };
-    for (auto q = nbr_.begin(a); q < nbr_.wall_begin(a); ++q) pair(q, std::false_type{});
-    for (auto q = nbr_.wall_begin(a); q < nbr_.end(a); ++q) pair(q, std::true_type{});
+    auto q = nbr_.begin(a);
+    if constexpr (Summation && !StressDiffusion) {
+      // Two pairs at a time, as in momentum(): each quantity of the two side by side in one packed
+      // register (lanes), the lanes' partial sums added at the end. The same terms as pair(); with
+      // the summation density a wall pair is no different, so the whole row runs so.
+      using L = Eigen::Array2d;
+      std::array<L, Dim * Dim> grad_u2, A2;  // column-major: (i, j) at i + Dim j
+      grad_u2.fill(L::Zero());
+      A2.fill(L::Zero());
+      for (; q + 1 < nbr_.end(a); q += 2) {
+        const auto b0 = nbr_.j(q), b1 = nbr_.j(q + 1);
+        const L V_F = L(volume[b0], volume[b1]) * L(nbr_.F(q), nbr_.F(q + 1));
+        std::array<L, Dim> x_ab, du, V_gradW;
+        for (int k = 0; k < Dim; ++k) {
+          x_ab[k] = xa[k] - L(p_.x[b0][k], p_.x[b1][k]);
+          du[k] = L(p_.u[b0][k], p_.u[b1][k]) - ua[k];
+          V_gradW[k] = V_F * x_ab[k];
+        }
+        for (int j = 0; j < Dim; ++j)
+          for (int i = 0; i < Dim; ++i) {
+            grad_u2[i + Dim * j] += du[i] * V_gradW[j];
+            if constexpr (Corrected)
+              if (i <= j) A2[i + Dim * j] -= x_ab[i] * V_gradW[j];
+          }
+      }
+      for (int k = 0; k < Dim * Dim; ++k) grad_u(k) = grad_u2[k][0] + grad_u2[k][1], A(k) = A2[k][0] + A2[k][1];
+    }
+    for (; q < nbr_.wall_begin(a); ++q) pair(q, std::false_type{});  // the rest
+    for (; q < nbr_.end(a); ++q) pair(q, std::true_type{});
     // Free-surface summation density (as SPHinXsys): ρ = ρ_Σ + max(0, ρ_prev − ρ_Σ) ρ₀/ρ_prev
     // takes the summation ρ_Σ = Σ_b m_b W_ab (made with the neighbour list) where the support is
     // full and keeps ρ ≈ ρ₀ where it is cut by the free surface; stored as a rate so the update
