@@ -1,6 +1,7 @@
 #include "solver/solver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -313,8 +314,10 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
       const V gradW = F * x_ab;
       const V du = p_.u[b] - ua;
       const double V_b = volume[b];
-      add_outer<Dim>(grad_u, V_b * du, gradW);               // grad_u += V_b du ⊗ ∇W
-      if constexpr (Corrected) sub_outer<Dim>(A, V_b * x_ab, gradW);  // A −= V_b x_ab ⊗ ∇W
+      const V V_gradW = (V_b * F) * x_ab;  // V_b ∇W
+      add_outer<Dim>(grad_u, du, V_gradW);  // grad_u += du ⊗ V_b ∇W
+      // A −= x_ab ⊗ V_b ∇W = V_b F x_ab x_abᵀ: symmetric, its upper triangle only (filled below)
+      if constexpr (Corrected) sub_outer_upper<Dim>(A, x_ab, V_gradW);
       if constexpr (StressDiffusion) {
         // ∇²σ_a ≈ 2 Σ_b V_b (σ_a − σ_b − Δσ_static)(x_ab·∇W)/(r² + 0.01h²) on the dynamic part: the
         // hydrostatic difference Δσ_static = −ρ₀ (g·x_ab) I is removed, so a geostatic state is left
@@ -329,8 +332,35 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
       // (The simple-shear frame moves with the prescribed field: its velocity is its own.)
       if constexpr (!Summation) drho -= p_.mass[b] * (!wall || moving_walls ? du : V(-ua)).dot(gradW);
     };
-    for (auto q = nbr_.begin(a); q < nbr_.wall_begin(a); ++q) pair(q, std::false_type{});
-    for (auto q = nbr_.wall_begin(a); q < nbr_.end(a); ++q) pair(q, std::true_type{});
+    auto q = nbr_.begin(a);
+    if constexpr (Summation && !StressDiffusion) {
+      // Two pairs at a time, as in momentum(): each quantity of the two side by side in one packed
+      // register (lanes), the lanes' partial sums added at the end. The same terms as pair(); with
+      // the summation density a wall pair is no different, so the whole row runs so.
+      using L = Eigen::Array2d;
+      std::array<L, Dim * Dim> grad_u2, A2;  // column-major: (i, j) at i + Dim j
+      grad_u2.fill(L::Zero());
+      A2.fill(L::Zero());
+      for (; q + 1 < nbr_.end(a); q += 2) {
+        const auto b0 = nbr_.j(q), b1 = nbr_.j(q + 1);
+        const L V_F = L(volume[b0], volume[b1]) * L(nbr_.F(q), nbr_.F(q + 1));
+        std::array<L, Dim> x_ab, du, V_gradW;
+        for (int k = 0; k < Dim; ++k) {
+          x_ab[k] = xa[k] - L(p_.x[b0][k], p_.x[b1][k]);
+          du[k] = L(p_.u[b0][k], p_.u[b1][k]) - ua[k];
+          V_gradW[k] = V_F * x_ab[k];
+        }
+        for (int j = 0; j < Dim; ++j)
+          for (int i = 0; i < Dim; ++i) {
+            grad_u2[i + Dim * j] += du[i] * V_gradW[j];
+            if constexpr (Corrected)
+              if (i <= j) A2[i + Dim * j] -= x_ab[i] * V_gradW[j];
+          }
+      }
+      for (int k = 0; k < Dim * Dim; ++k) grad_u(k) = grad_u2[k][0] + grad_u2[k][1], A(k) = A2[k][0] + A2[k][1];
+    }
+    for (; q < nbr_.wall_begin(a); ++q) pair(q, std::false_type{});  // the rest
+    for (; q < nbr_.end(a); ++q) pair(q, std::true_type{});
     // Free-surface summation density (as SPHinXsys): ρ = ρ_Σ + max(0, ρ_prev − ρ_Σ) ρ₀/ρ_prev
     // takes the summation ρ_Σ = Σ_b m_b W_ab (made with the neighbour list) where the support is
     // full and keeps ρ ≈ ρ₀ where it is cut by the free surface; stored as a rate so the update
@@ -342,17 +372,20 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
     }
     drho_dt_[a] = drho;
     // Kernel-gradient correction: exact for a linear velocity field, where A is well conditioned.
-    if constexpr (Corrected)
+    if constexpr (Corrected) {
+      A.template triangularView<Eigen::StrictlyLower>() = A.transpose();
       if (A.determinant() > 0.25) grad_u = grad_u * A.inverse();
-    const Tensor3 strain_rate = embed<Dim>(0.5 * (grad_u + grad_u.transpose()));  // (I&G 4)
-    const Tensor3 spin = embed<Dim>(0.5 * (grad_u - grad_u.transpose()));         // (I&G 5)
+    }
+    // Of the dimension (plane strain in 2D: the z components are zero).
+    const M strain_rate = 0.5 * (grad_u + grad_u.transpose());  // (I&G 4)
+    const M spin = 0.5 * (grad_u - grad_u.transpose());         // (I&G 5)
     // Stress diffusion ζ h c_p ∇²σ (Feng et al. 2021, as GeoDualSPHysics and SPHinXsys) joins the
     // elastic trial, before the corrections.
-    const StressUpdate s = material_.update(sigma_a, strain_rate, spin, dt, zeta_hc * laplace_sigma);
+    const StressUpdate s = material_.template update<Dim>(sigma_a, strain_rate, spin, dt, zeta_hc * laplace_sigma);
     // With the stress diffusion the neighbours still read the old σ_a: written back below.
     (StressDiffusion ? sigma_new[a] : p_.sigma[a]) = s.sigma;
     p_.plastic_strain[a] += s.plastic_strain_increment;
-    p_.eta[a] = diffusion_coefficient(diffusion_, material_, s.sigma, strain_rate, eta0);
+    p_.eta[a] = diffusion_coefficient<Dim>(diffusion_, material_, s.sigma, strain_rate, eta0);
   }
 }
 
@@ -453,12 +486,15 @@ void Solver<Dim>::accelerations() {
   const bool artificial = diffusion_.model == Diffusion::artificial_viscosity;
   const bool contact = case_data_.contact_threshold > 0.0;
   const double contact_threshold = case_data_.contact_threshold;
-  // In-plane σ/ρ² of every particle, read by all its neighbours.
+  // In-plane σ/ρ² and V = m/ρ (of the updated ρ) of every particle, read by all its neighbours.
   s_rho2_.resize(p_.size());
+  volume_.resize(p_.size());
   auto& s_rho2 = s_rho2_;
+  auto& volume = volume_;
 #pragma omp parallel for
   for (std::size_t i = 0; i < p_.size(); ++i) {
     s_rho2[i] = in_space<Dim>(p_.sigma[i]) / (p_.rho[i] * p_.rho[i]);
+    volume[i] = p_.mass[i] / p_.rho[i];
     // Contact pressure K (ρ/ρ₀ − 1 − threshold)₊: stress-free particles (tension cut) have
     // nothing else that keeps them apart, and would clump at free surfaces and cracks.
     if (i < n && contact) {
@@ -482,13 +518,14 @@ void Solver<Dim>::momentum() {
   const double av_alpha = case_data_.av_alpha, av_beta = case_data_.av_beta;
   const auto& s_rho2 = s_rho2_;
   const std::uint8_t* ghost = ghosts();
+  const auto& volume = volume_;
 #pragma omp parallel for schedule(static)
   for (std::size_t a = 0; a < n; ++a) {
     if (ghost && ghost[a]) continue;
     V acc = V::Zero(), bed = V::Zero(), bed_normal = V::Zero();
     const V xa = p_.x[a], ua = p_.u[a];
     const M s_a = s_rho2[a];
-    const double rho_a = p_.rho[a], eta_a = p_.eta[a];
+    const double rho_a = p_.rho[a], eta_a = p_.eta[a], inv_rho_a = 1.0 / rho_a;
     // The force per unit mass from neighbour b (pair q), whose η is eta_b.
     auto force = [&](std::uint32_t q, std::uint32_t b, double eta_b) {
       const V x_ab = xa - p_.x[b];
@@ -500,8 +537,9 @@ void Solver<Dim>::momentum() {
       const V u_ab = ua - p_.u[b];
       const double r2 = x_ab.squaredNorm();
       if constexpr (Viscous) {
-        // (1/ρ ∇·(η∇u))_a, Morris et al. (1997): Σ m_b (η_a+η_b)/(ρ_aρ_b) (x_ab·∇W)/(r²+0.01h²) u_ab
-        f += (m_b * (eta_a + eta_b) / (rho_a * p_.rho[b]) * F * r2 / (r2 + eps)) * u_ab;
+        // (1/ρ ∇·(η∇u))_a, Morris et al. (1997): Σ m_b (η_a+η_b)/(ρ_aρ_b) (x_ab·∇W)/(r²+0.01h²) u_ab,
+        // with m_b/ρ_b = V_b and 1/ρ_a made once: one division per pair.
+        f += (volume[b] * (eta_a + eta_b) * inv_rho_a * F * r2 / (r2 + eps)) * u_ab;
       } else if constexpr (Artificial) {
         const double ux = u_ab.dot(x_ab);
         if (ux < 0.0) {
@@ -512,7 +550,41 @@ void Solver<Dim>::momentum() {
       }
       return f;
     };
-    for (auto q = nbr_.begin(a); q < nbr_.wall_begin(a); ++q) {
+    auto q = nbr_.begin(a);
+    const auto wall = nbr_.wall_begin(a);
+    if constexpr (!Artificial) {
+      // Material neighbours two at a time: each quantity of the two pairs side by side in one
+      // packed register (lanes 0 and 1, component by component: structure of arrays), the same
+      // terms as force() below; the two lanes' partial sums are added at the end.
+      using L = Eigen::Array2d;
+      std::array<L, Dim> acc2;
+      acc2.fill(L::Zero());
+      for (; q + 1 < wall; q += 2) {
+        const auto b0 = nbr_.j(q), b1 = nbr_.j(q + 1);
+        const L F(nbr_.F(q), nbr_.F(q + 1));
+        std::array<L, Dim> x_ab, gradW;
+        for (int k = 0; k < Dim; ++k) {
+          x_ab[k] = xa[k] - L(p_.x[b0][k], p_.x[b1][k]);
+          gradW[k] = F * x_ab[k];
+        }
+        L r2 = x_ab[0] * x_ab[0];
+        for (int k = 1; k < Dim; ++k) r2 += x_ab[k] * x_ab[k];
+        const L m_b(p_.mass[b0], p_.mass[b1]);
+        L viscous = L::Zero();  // the Morris coefficient of u_ab (see force())
+        if constexpr (Viscous)
+          viscous = L(volume[b0], volume[b1]) * (eta_a + L(p_.eta[b0], p_.eta[b1])) * inv_rho_a * F * r2 / (r2 + eps);
+        for (int i = 0; i < Dim; ++i) {
+          // ((σ_a/ρ_a² + σ_b/ρ_b²)·∇_a W_ab)_i
+          auto s_ab = [&](int k) -> L { return s_a(i, k) + L(s_rho2[b0](i, k), s_rho2[b1](i, k)); };
+          L s_gradW = s_ab(0) * gradW[0];
+          for (int k = 1; k < Dim; ++k) s_gradW += s_ab(k) * gradW[k];
+          acc2[i] += m_b * s_gradW;
+          if constexpr (Viscous) acc2[i] += viscous * (ua[i] - L(p_.u[b0][i], p_.u[b1][i]));
+        }
+      }
+      for (int i = 0; i < Dim; ++i) acc[i] = acc2[i][0] + acc2[i][1];
+    }
+    for (; q < wall; ++q) {  // the last of an odd count (or all, with the artificial viscosity)
       const auto b = nbr_.j(q);
       acc += force(q, b, p_.eta[b]);
     }
