@@ -20,6 +20,15 @@ std::array<double, 2> rotated(double x, double y, double degrees) {
   return {c * x - s * y, s * x + c * y};
 }
 
+std::array<double, 4> bounds_of(const synthetic::Particles& p) {
+  std::array<double, 4> b{1e300, -1e300, 1e300, -1e300};
+  for (const auto& x : p.x) {
+    b[0] = std::min(b[0], x[0]), b[1] = std::max(b[1], x[0]);
+    b[2] = std::min(b[2], x[1]), b[3] = std::max(b[3], x[1]);
+  }
+  return b;
+}
+
 synthetic::Particles two_blocks(double degrees) {
   synthetic::Particles p;
   auto add = [&](double x, double y, int kind, double strain, double speed) {

@@ -20,6 +20,8 @@ constexpr double dx = 0.01;  // particle spacing of the test scenes [m]
 // material on it: "low" centred at (0.2, 0.1) with plastic_strain 0 and speed 2.0, and "high"
 // centred at (0.7, 0.1) with plastic_strain 1.5 and speed 0. Rotated by `degrees` about the origin.
 synthetic::Particles two_blocks(double degrees = 0);
+// xmin xmax ymin ymax of all the particles of `p`, as the renderer frames them.
+std::array<double, 4> bounds_of(const synthetic::Particles& p);
 std::array<double, 2> rotated(double x, double y, double degrees);
 
 // A 3D box of 30 x 20 x 10 material particles (x in [0, 0.3], y in [0, 0.2], z in [0, 0.1]) on a

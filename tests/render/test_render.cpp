@@ -20,15 +20,6 @@ namespace {
 // The renderer must never need an X server: make sure none is offered.
 const bool display_unset = (::unsetenv("DISPLAY"), true);
 
-std::array<double, 4> bounds_of(const synthetic::Particles& p) {
-  std::array<double, 4> b{1e300, -1e300, 1e300, -1e300};
-  for (const auto& x : p.x) {
-    b[0] = std::min(b[0], x[0]), b[1] = std::max(b[1], x[0]);
-    b[2] = std::min(b[2], x[1]), b[3] = std::max(b[3], x[1]);
-  }
-  return b;
-}
-
 // Renders two_blocks(degrees) (two frames) and checks both fields' first pictures.
 void check_two_blocks(double degrees, int w, int h, bool spacing_in_file) {
   REQUIRE(display_unset);

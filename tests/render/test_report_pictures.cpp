@@ -23,15 +23,6 @@ namespace {
 
 const bool display_unset = (::unsetenv("DISPLAY"), true);
 
-std::array<double, 4> bounds_of(const synthetic::Particles& p) {
-  std::array<double, 4> b{1e300, -1e300, 1e300, -1e300};
-  for (const auto& x : p.x) {
-    b[0] = std::min(b[0], x[0]), b[1] = std::max(b[1], x[0]);
-    b[2] = std::min(b[2], x[1]), b[3] = std::max(b[3], x[1]);
-  }
-  return b;
-}
-
 // two_blocks() with per-block values of the other fields: the "low" block (x in [0.1, 0.3]) and
 // the "high" one (x in [0.6, 0.8]); particles alternate low, high after the bed.
 synthetic::Particles blocks_with(double p_low, double p_high, double rho_low, double rho_high, double d_low,
