@@ -238,7 +238,7 @@ int gransph_main(int argc, char** argv) {
     if (*slip) return gransph::render::extract_slip_surfaces(slip_opts), 0;
 #endif
   } catch (const gransph::SimulationError& e) {
-    // Under MPI raised on every rank together (Solver::stop_if).
+    // Under MPI raised on every rank together (Solver::raise_held).
     if (speaks) std::cerr << "gransph: simulation failed: " << e.what() << "\n";
     return 3;
   } catch (const std::exception& e) {

@@ -306,14 +306,14 @@ void Slabs<Dim>::forward(Particles<Dim>& p, std::initializer_list<const char*> f
 }
 
 template <int Dim>
-double Slabs<Dim>::max_displacement2(const std::vector<V>& x) const {
+double Slabs<Dim>::local_max_displacement2(const std::vector<V>& x) const {
   double d2max = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (ghost_[i]) continue;
     const double d2 = (x[i] - x_build_[i]).squaredNorm();
     if (!(d2 < d2max)) d2max = std::isnan(d2) ? std::numeric_limits<double>::infinity() : d2;
   }
-  return comm_.max(d2max);
+  return d2max;
 }
 
 template <int Dim>

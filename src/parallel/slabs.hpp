@@ -47,8 +47,9 @@ class Slabs {
   void rekey(Particles<Dim>& p, double cell);
   // The ghosts (of `which` kind) get their owners' values of the named fields (registry names).
   void forward(Particles<Dim>& p, std::initializer_list<const char*> fields, Ghosts which) const;
-  // The largest squared displacement of any particle since the last migrate, over all ranks.
-  double max_displacement2(const std::vector<V>& x) const;
+  // The largest squared displacement of this rank's owned particles since the last migrate (∞ for a
+  // non-finite one); the caller reduces it over the ranks.
+  double local_max_displacement2(const std::vector<V>& x) const;
   // Every rank's owned particles on rank 0, in the serial order; elsewhere empty.
   Particles<Dim> gather(const Particles<Dim>& p) const;
   // This rank's owned particles (material first, each kind in key order: its part of the serial

@@ -348,12 +348,15 @@ RunResult run(const Case& c, const RunOptions& options) {
       write_frame(false);
       checkpoint(false);  // a good state to come back to, whatever happens next
     }
+    StepLimits limits = solver.step_limits();
     while (true) {
-      const StepLimits limits = solver.step_limits();
       const double dt = schedule.step(solver.time(), limits.dt());
       if (schedule.collapsed(dt)) throw step_collapsed(solver, dt);
       tally(result.time_step, limits, dt);
       solver.step(dt);
+      // The step's one reduction over the ranks: the next limits, a signal, an error of any rank.
+      const Agreed agreed = solver.agree(interrupts.requested(solver.steps()));
+      limits = agreed.limits;
       progress(false);
       if (schedule.output_due(solver.time())) {
         const double bulk_max_speed = write_frame(true);
@@ -363,7 +366,7 @@ RunResult run(const Case& c, const RunOptions& options) {
           break;
         }
       }
-      if (const int sig = comm.max(interrupts.requested(solver.steps()))) {
+      if (const int sig = agreed.signal) {
         checkpoint(false);
         progress(true);
         result.signal = sig;

@@ -104,7 +104,7 @@ void Solver<Dim>::update_neighbours() {
 }
 
 template <int Dim>
-StepLimits Solver<Dim>::step_limits() const {
+void Solver<Dim>::local_maxima(double m[3]) const {
   const std::size_t n = p_.n_material;
   double umax2 = 0.0, amax2 = 0.0, eta_max = 0.0;
   const std::uint8_t* ghost = ghosts();
@@ -115,11 +115,12 @@ StepLimits Solver<Dim>::step_limits() const {
     amax2 = std::max(amax2, p_.a[a].squaredNorm());
     eta_max = std::max(eta_max, p_.eta[a]);
   }
-  if (slabs_) {
-    double m[3] = {umax2, amax2, eta_max};
-    slabs_->comm().max(m, 3);
-    umax2 = m[0], amax2 = m[1], eta_max = m[2];
-  }
+  m[0] = umax2, m[1] = amax2, m[2] = eta_max;
+}
+
+template <int Dim>
+StepLimits Solver<Dim>::limits_of(const double m[3]) const {
+  const double umax2 = m[0], amax2 = m[1], eta_max = m[2];
   const Case& c = case_data_;
   constexpr double none = std::numeric_limits<double>::infinity();
   StepLimits l;
@@ -127,6 +128,24 @@ StepLimits Solver<Dim>::step_limits() const {
   l.viscous = eta_max > 0.0 ? c.cfl_viscous * rho0_ * h_ * h_ / eta_max : none;
   l.force = amax2 > 0.0 ? c.cfl_force * std::sqrt(h_ / std::sqrt(amax2)) : none;
   return l;
+}
+
+template <int Dim>
+StepLimits Solver<Dim>::step_limits() const {
+  double m[3];
+  local_maxima(m);
+  if (slabs_) slabs_->comm().max(m, 3);
+  return limits_of(m);
+}
+
+template <int Dim>
+Agreed Solver<Dim>::agree(int signal) const {
+  double m[5];
+  local_maxima(m);
+  m[3] = signal, m[4] = held_error_.empty() ? 0.0 : 1.0;
+  if (slabs_) slabs_->comm().max(m, 5);
+  raise_held(m[4] > 0.0);
+  return {limits_of(m), static_cast<int>(m[3])};
 }
 
 template <int Dim>
@@ -197,26 +216,33 @@ void Solver<Dim>::neighbours() {
 // neighbours() under MPI: at a build of the candidates (some particle moved skin/2, or the periodic
 // reorder) the owned particles migrate and the ghosts are made anew; else the ghosts' positions.
 template <int Dim>
-void Solver<Dim>::parallel_neighbours() try {
+void Solver<Dim>::parallel_neighbours() {
   const int every = case_data_.reorder_interval;
   const bool reorder = every > 0 && steps_ > 0 && steps_ % every == 0;
   // Sooner than the list's own 0.49 skin: then the list never rebuilds on its own between migrations.
   const double limit = 0.45 * nbr_.skin();
-  if (reorder || !(slabs_->max_displacement2(p_.x) < limit * limit)) {
-    {
-      Stopwatch sw{timers_.neighbours};
-      slabs_->migrate(p_);
-      if (reorder) slabs_->rekey(p_, kernel_.support() + nbr_.skin());
+  // One reduction: the displacement, and whether the domain check failed on any rank (raised on
+  // all of them before a migration could meet a particle that left the domain).
+  double m[2] = {slabs_->local_max_displacement2(p_.x), held_error_.empty() ? 0.0 : 1.0};
+  slabs_->comm().max(m, 2);
+  raise_held(m[1] > 0.0);
+  try {
+    if (reorder || !(m[0] < limit * limit)) {
+      {
+        Stopwatch sw{timers_.neighbours};
+        slabs_->migrate(p_);
+        if (reorder) slabs_->rekey(p_, kernel_.support() + nbr_.skin());
+      }
+      build_neighbours();
+    } else {
+      forward({"x", "u"}, Ghosts::material);  // from kick_drift (a migration sends every field)
+      update_neighbours();
     }
-    build_neighbours();
-  } else {
-    forward({"x"}, Ghosts::material);
-    update_neighbours();
+  } catch (const SimulationError& e) {
+    // The list's own checks (a position not finite, a particle flown far) are this rank's alone,
+    // after the domain check every rank made together: stop them all rather than leave them waiting.
+    slabs_->comm().abort(std::string("simulation failed: ") + e.what(), 3);
   }
-} catch (const SimulationError& e) {
-  // The list's own checks (a position not finite, a particle flown far) are this rank's alone,
-  // after the domain check every rank made together: stop them all rather than leave them waiting.
-  slabs_->comm().abort(std::string("simulation failed: ") + e.what(), 3);
 }
 
 template <int Dim>
@@ -227,9 +253,14 @@ const Particles<Dim>& Solver<Dim>::all_particles() {
 }
 
 template <int Dim>
-void Solver<Dim>::stop_if(const std::string& message) const {
-  const std::string m = slabs_ ? slabs_->comm().first_error(message) : message;
-  if (!m.empty()) throw SimulationError(m);
+void Solver<Dim>::fail(const std::string& message) const {
+  if (!slabs_) throw SimulationError(message);
+  if (held_error_.empty()) held_error_ = message;
+}
+
+template <int Dim>
+void Solver<Dim>::raise_held(bool any_rank_holds) const {
+  if (any_rank_holds) throw SimulationError(slabs_->comm().first_error(held_error_));
 }
 
 template <int Dim>
@@ -255,7 +286,6 @@ void Solver<Dim>::prescribe_shear_velocity() {
 
 template <int Dim>
 void Solver<Dim>::boundary_velocity() {
-  forward({"u"}, Ghosts::material);  // from kick_drift
   Stopwatch sw{timers_.boundary};
   // Dummy velocity from the Shepard-interpolated material velocity ũ (Adami et al. 2012):
   // no-slip (and friction) u_d = −ũ, free-slip u_d = ũ mirrored in the wall.
@@ -420,17 +450,15 @@ void Solver<Dim>::stress_update(double dt) {
     const double ratio = p_.rho[a] / rho0_;
     if (!(ratio > 0.5 && ratio < 2.0) || !p_.sigma[a].allFinite()) bad = std::min(bad, a);
   }
-  std::string message;
   if (bad < n) {
     const bool stress_bad = !p_.sigma[bad].allFinite();
-    message = fmt::format(
+    fail(fmt::format(
         "at t = {:.6g} s (step {}): particle {} has {} — the run became unstable; likely cause: a time step "
         "too large for the stiffness (lower numerics.cfl) or a spacing too coarse for the flow",
         time_ + dt, steps_ + 1, p_.id[bad],
         stress_bad ? std::string("a non-finite stress")
-                   : fmt::format("density {:.6g} kg/m^3, outside 0.5–2 × the initial {:.6g}", p_.rho[bad], rho0_));
-  }
-  if (slabs_ || !message.empty()) stop_if(message);
+                   : fmt::format("density {:.6g} kg/m^3, outside 0.5–2 × the initial {:.6g}", p_.rho[bad], rho0_)));
+  }  // under MPI raised by agree(), after the step
 }
 
 template <int Dim>
@@ -637,7 +665,7 @@ void Solver<Dim>::check_domain() const {
     if constexpr (Dim == 3) out = out || x.z() < d.zmin || x.z() > d.zmax;
     if (out) bad = std::min(bad, a);
   }
-  if (slabs_ || bad < n) stop_if(bad < n ? domain_error(bad) : std::string());
+  if (bad < n) fail(domain_error(bad));  // under MPI raised at the displacement's reduction
 }
 
 template <int Dim>

@@ -35,6 +35,13 @@ struct StepLimits {
   double dt() const { return std::min(acoustic, std::min(viscous, force)); }
 };
 
+// What the ranks agree on at the end of a step (Solver::agree): the next step's limits and the
+// largest interrupt signal requested on any rank (0: none).
+struct Agreed {
+  StepLimits limits;
+  int signal;
+};
+
 // Wall-clock seconds spent per phase, summed over steps.
 struct PhaseTimes {
   double neighbours = 0, boundary = 0, stress = 0, forces = 0, integration = 0;
@@ -65,6 +72,10 @@ class Solver {
   // Largest stable step for the current state (METHOD.md §4): the smallest of step_limits().
   double stable_dt() const { return step_limits().dt(); }
   StepLimits step_limits() const;
+  // After step(): the next step's limits and the largest `signal` over the ranks, and any error a
+  // rank holds since the step (then every rank throws the lowest rank's message). Under MPI it is
+  // the step's one reduction; on one rank errors were thrown at once.
+  Agreed agree(int signal) const;
 
   // This rank's particles: under MPI its slab's and the ghosts (ghost() tells them apart).
   const Particles<Dim>& particles() const { return p_; }
@@ -111,8 +122,15 @@ class Solver {
   void advance_clock(double dt) { time_ += dt, last_dt_ = dt, ++steps_; }
   void check_domain() const;
   std::string domain_error(std::size_t bad) const;
-  // Throws `message` as a SimulationError; under MPI on every rank, the lowest rank's message.
-  void stop_if(const std::string& message) const;
+  // A check that failed: on one rank `message` is thrown as a SimulationError at once; under MPI
+  // the rank holds it (the first only) until the next reduction, which every rank makes, and
+  // `raise_held` throws the lowest rank's message on every rank when any rank holds one. Fewer
+  // collectives per step: the domain check rides on the displacement's, the stress check on agree's.
+  void fail(const std::string& message) const;
+  void raise_held(bool any_rank_holds) const;
+  // The largest |u|², |a|², η over this rank's owned material (no reduction), and the limits of them.
+  void local_maxima(double m[3]) const;
+  StepLimits limits_of(const double m[3]) const;
   // Under MPI: the ghosts get their owners' values of the fields the next phase reads.
   void forward(std::initializer_list<const char*> fields, Ghosts which) {
     if (slabs_) slabs_->forward(p_, fields, which);
@@ -138,6 +156,7 @@ class Solver {
   V gravity_;
   double c_p_, h_, dx_, rho0_, tan_bed_friction_;
   bool corrected_gradient_, summation_density_;
+  mutable std::string held_error_;  // under MPI: fail()'s message until the next reduction
   double time_ = 0.0, last_dt_ = 0.0;
   long steps_ = 0;
   std::vector<double> drho_dt_;
