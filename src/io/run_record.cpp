@@ -45,8 +45,13 @@ void write_run_record(const std::filesystem::path& dir, const Case& c, const Run
   j["simulated_time"] = r.simulated_time;
   j["wall_seconds"] = r.wall_seconds;
   j["particle_steps_per_second"] = r.particle_steps_per_second;
+  j["step_seconds"] = r.step_seconds;
   j["threads"] = omp_get_max_threads();
-  if (r.ranks > 1) j["mpi"] = {{"ranks", r.ranks}, {"rebalances", r.rebalances}};
+  if (r.ranks > 1)
+    j["mpi"] = {{"ranks", r.ranks},
+                {"rebalances", r.rebalances},
+                {"phase_seconds", r.rank_phase_seconds},
+                {"communication_seconds", r.rank_communication_seconds}};
   j["git_revision"] = git_revision();
   j["frames"] = r.frames;
   j["frame_of_reference"] = "world: x horizontal, y vertical up; the bed is inclined by bed.inclination";

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "case/case.hpp"
 
@@ -34,7 +35,9 @@ struct RunRecord {
   double restarted_from = -1;
   std::string command_line;  // empty: not recorded
   TimeStepRecord time_step;
+  double step_seconds = 0;  // RunResult::step_seconds
   int ranks = 1, rebalances = 0;  // MPI: ranks, and how often the slabs were cut anew (this process)
+  std::vector<double> rank_phase_seconds, rank_communication_seconds;  // RunResult's
 };
 
 // Writes dir/run.json; throws Error naming the file on failure.

@@ -1,6 +1,7 @@
 #include "parallel/communicator.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -24,6 +25,17 @@ bool launched_by_mpi() {
 
 const Communicator& Communicator::world() { return world_; }
 
+// Adds the wall time of the enclosing collective call to Communicator::seconds().
+class Timed {
+ public:
+  explicit Timed(double& total) : total_(total) {}
+  ~Timed() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
 #ifdef GRANSPH_HAVE_MPI
 
 void Communicator::init(int& argc, char**& argv) {
@@ -44,30 +56,37 @@ void Communicator::finalize() {
 }
 
 double Communicator::min(double v) const {
+  Timed t(seconds_);
   if (parallel()) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
   return v;
 }
 double Communicator::max(double v) const {
+  Timed t(seconds_);
   if (parallel()) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
   return v;
 }
 void Communicator::max(double* v, int n) const {
+  Timed t(seconds_);
   if (parallel()) MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
 }
 long Communicator::sum(long v) const {
+  Timed t(seconds_);
   if (parallel()) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
   return v;
 }
 void Communicator::sum(long* v, int n) const {
+  Timed t(seconds_);
   if (parallel()) MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
 }
 int Communicator::max(int v) const {
+  Timed t(seconds_);
   if (parallel()) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   return v;
 }
 
 std::string Communicator::first_error(const std::string& mine) const {
   if (!parallel()) return mine;
+  Timed t(seconds_);
   int first = mine.empty() ? size_ : rank_;
   MPI_Allreduce(MPI_IN_PLACE, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
   if (first == size_) return {};
@@ -80,6 +99,7 @@ std::string Communicator::first_error(const std::string& mine) const {
 }
 
 void Communicator::broadcast(double& v, int root) const {
+  Timed t(seconds_);
   if (parallel()) MPI_Bcast(&v, 1, MPI_DOUBLE, root, MPI_COMM_WORLD);
 }
 
@@ -90,6 +110,7 @@ std::vector<Communicator::Bytes> Communicator::exchange(const std::vector<Bytes>
     recv[0] = send[0];
     return recv;
   }
+  Timed t(seconds_);
   std::vector<long long> out(size_), in(size_);
   for (int r = 0; r < size_; ++r) out[r] = static_cast<long long>(send[r].size());
   if (sizes) {
@@ -118,6 +139,7 @@ std::vector<Communicator::Bytes> Communicator::exchange(const std::vector<Bytes>
 
 Communicator::Bytes Communicator::gather(const Bytes& mine, int root) const {
   if (!parallel()) return mine;
+  Timed t(seconds_);
   int n = static_cast<int>(mine.size());
   std::vector<int> counts(rank_ == root ? size_ : 0), offsets(counts.size() + 1, 0);
   MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, root, MPI_COMM_WORLD);

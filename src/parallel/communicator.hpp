@@ -43,11 +43,15 @@ class Communicator {
   std::vector<Bytes> exchange(const std::vector<Bytes>& send, const std::vector<std::size_t>* sizes = nullptr) const;
   // Every rank's bytes, in rank order, on `root` (empty elsewhere).
   Bytes gather(const Bytes& mine, int root = 0) const;
+  // Wall seconds spent in the collective calls above since MPI_Init, waiting for the other ranks
+  // included (0 on one rank): what the decomposition costs beyond the work.
+  double seconds() const { return seconds_; }
   // Prints "gransph: <message>" on stderr and stops every rank with `code` (serial: exits).
   [[noreturn]] void abort(const std::string& message, int code) const;
 
  private:
   int rank_ = 0, size_ = 1;
+  mutable double seconds_ = 0.0;
 };
 
 }  // namespace gransph

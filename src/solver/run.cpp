@@ -101,6 +101,7 @@ RunRecord record_of(const std::string& status, const RunResult& result, const So
   r.material_particles = result.material_particles, r.boundary_particles = result.boundary_particles;
   r.steps = solver.steps(), r.simulated_time = solver.time();
   r.wall_seconds = result.wall_seconds, r.particle_steps_per_second = result.particle_steps_per_second;
+  r.step_seconds = result.step_seconds;
   r.frames = output.frames();
   r.p_wave_speed = solver.p_wave_speed(), r.smoothing_length = solver.kernel().h();
   const PhaseTimes& t = solver.timers();
@@ -110,7 +111,9 @@ RunRecord record_of(const std::string& status, const RunResult& result, const So
   r.restarts = restarts, r.restarted_from = result.restarted_from;
   r.command_line = command_line;
   r.time_step = result.time_step;
-  if (const Slabs<Dim>* slabs = solver.slabs()) r.ranks = slabs->comm().size(), r.rebalances = slabs->rebalances();
+  if (const Slabs<Dim>* slabs = solver.slabs())
+    r.ranks = slabs->comm().size(), r.rebalances = slabs->rebalances();
+  r.rank_phase_seconds = result.rank_phase_seconds, r.rank_communication_seconds = result.rank_communication_seconds;
   return r;
 }
 
@@ -314,6 +317,15 @@ RunResult run(const Case& c, const RunOptions& options) {
   };
   auto finish = [&](const std::string& status) {
     summarise(result, status, solver, output, wall());
+    if (comm.parallel()) {
+      const double mine[2] = {solver.timers().total(), comm.seconds()};
+      const Communicator::Bytes all = comm.gather(Communicator::Bytes((const char*)mine, (const char*)(mine + 2)));
+      for (std::size_t k = 0; 2 * (k + 1) * sizeof(double) <= all.size(); ++k) {
+        double v[2];
+        std::memcpy(v, all.data() + 2 * k * sizeof(double), sizeof v);
+        result.rank_phase_seconds.push_back(v[0]), result.rank_communication_seconds.push_back(v[1]);
+      }
+    }
     const Particles<Dim>& all = solver.all_particles();
     if (root) output.write_deposit_profile(all, solver.kernel());
     record(status);
@@ -353,10 +365,12 @@ RunResult run(const Case& c, const RunOptions& options) {
       const double dt = schedule.step(solver.time(), limits.dt());
       if (schedule.collapsed(dt)) throw step_collapsed(solver, dt);
       tally(result.time_step, limits, dt);
+      const WallClock step_clock(0.0);
       solver.step(dt);
       // The step's one reduction over the ranks: the next limits, a signal, an error of any rank.
       const Agreed agreed = solver.agree(interrupts.requested(solver.steps()));
       limits = agreed.limits;
+      result.step_seconds += step_clock();
       progress(false);
       if (schedule.output_due(solver.time())) {
         const double bulk_max_speed = write_frame(true);

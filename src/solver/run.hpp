@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "case/case.hpp"
 #include "io/run_record.hpp"  // git_revision()
@@ -44,6 +45,12 @@ struct RunResult {
   std::string stop_reason;  // "end_time", "at_rest", "SIGINT"/"SIGTERM", or the error
   long steps = 0;
   double simulated_time = 0, wall_seconds = 0, particle_steps_per_second = 0;
+  // Wall seconds of the steps alone (this process; setup, frames and checkpoints not counted): the
+  // stepping rate is material particles × steps / step_seconds.
+  double step_seconds = 0;
+  // Under MPI, per rank (gathered as the run ends): seconds in the phases of the step, and in
+  // collective calls (waits included). Empty on one rank.
+  std::vector<double> rank_phase_seconds, rank_communication_seconds;
   std::size_t material_particles = 0, boundary_particles = 0;
   int frames = 0;
   int signal = 0;                    // the signal that interrupted the run (0: none)
