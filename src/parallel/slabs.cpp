@@ -63,6 +63,26 @@ void append(const Record& rec, Particles<Dim>& q) {
 }
 }  // namespace
 
+SlabBalance balance_of(const std::vector<double>& count, const std::vector<double>& busy) {
+  const std::size_t ranks = count.size();
+  double n = 0, n_max = 0, rate_sum = 0, busy_max = 0, busy_sum = 0;
+  bool measured = true;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    n += count[r], n_max = std::max(n_max, count[r]);
+    measured = measured && busy[r] > 0 && count[r] > 0;
+    busy_max = std::max(busy_max, busy[r]), busy_sum += busy[r];
+    if (measured) rate_sum += count[r] / busy[r];
+  }
+  SlabBalance b{std::vector<double>(ranks, 1.0 / static_cast<double>(ranks)), 1.0};
+  if (!measured) {
+    if (n > 0) b.imbalance = n_max * static_cast<double>(ranks) / n;
+    return b;
+  }
+  for (std::size_t r = 0; r < ranks; ++r) b.share[r] = count[r] / busy[r] / rate_sum;
+  b.imbalance = busy_max * static_cast<double>(ranks) / busy_sum;
+  return b;
+}
+
 template <int Dim>
 Slabs<Dim>::Slabs(const Communicator& comm, double halo) : comm_(comm), halo_(halo) {
   Particles<Dim> empty;
@@ -116,23 +136,27 @@ void Slabs<Dim>::distribute(Particles<Dim>& p) {
 }
 
 template <int Dim>
-void Slabs<Dim>::migrate(Particles<Dim>& p) {
-  if (imbalance() > rebalance_threshold) {
-    cut_at_equal_counts(p);
+void Slabs<Dim>::migrate(Particles<Dim>& p, double busy_seconds) {
+  const SlabBalance b = balance(busy_seconds);
+  if (b.imbalance > rebalance_threshold) {
+    cut_at_shares(p, b.share);
     ++rebalances_;
   }
   move_owned(p);
 }
 
 template <int Dim>
-double Slabs<Dim>::imbalance() const {
-  const double most = comm_.max(static_cast<double>(owned_material_));
-  const double total = static_cast<double>(comm_.sum(static_cast<long>(owned_material_)));
-  return total > 0 ? most * comm_.size() / total : 1.0;
+SlabBalance Slabs<Dim>::balance(double busy_seconds) const {
+  // Each rank fills its own slots of one reduction.
+  const int ranks = comm_.size(), me = comm_.rank();
+  std::vector<double> v(2 * ranks, 0.0);
+  v[me] = static_cast<double>(owned_material_), v[ranks + me] = busy_seconds;
+  comm_.max(v.data(), 2 * ranks);
+  return balance_of({v.begin(), v.begin() + ranks}, {v.begin() + ranks, v.end()});
 }
 
 template <int Dim>
-void Slabs<Dim>::cut_at_equal_counts(const Particles<Dim>& p) {
+void Slabs<Dim>::cut_at_shares(const Particles<Dim>& p, const std::vector<double>& share) {
   // Doubles as unsigned integers in the same order (flip the sign bit of positives, every bit of negatives).
   auto ordered = [](double x) {
     std::uint64_t b;
@@ -147,7 +171,12 @@ void Slabs<Dim>::cut_at_equal_counts(const Particles<Dim>& p) {
   const long n = comm_.sum(static_cast<long>(xs.size()));
   // For each inner edge the smallest value v with count(x ≤ v) > k: its bits from the highest down.
   std::vector<std::uint64_t> v(ranks - 1, 0);
-  std::vector<long> count(ranks - 1);
+  std::vector<long> count(ranks - 1), target(ranks - 1);
+  double cumulative = 0.0;
+  for (int r = 1; r < ranks; ++r) {
+    cumulative += share[r - 1];
+    target[r - 1] = std::min(n, static_cast<long>(std::llround(cumulative * static_cast<double>(n))));
+  }
   for (int bit = 63; bit >= 0; --bit) {
     for (int r = 1; r < ranks; ++r) {
       const std::uint64_t below = v[r - 1] | ((std::uint64_t{1} << bit) - 1);  // the largest v with this bit 0
@@ -155,7 +184,7 @@ void Slabs<Dim>::cut_at_equal_counts(const Particles<Dim>& p) {
     }
     comm_.sum(count.data(), ranks - 1);
     for (int r = 1; r < ranks; ++r)
-      if (count[r - 1] <= n * r / ranks) v[r - 1] |= std::uint64_t{1} << bit;  // not enough at or below: higher
+      if (count[r - 1] <= target[r - 1]) v[r - 1] |= std::uint64_t{1} << bit;  // not enough at or below: higher
   }
   for (int r = 1; r < ranks; ++r) {
     const std::uint64_t b = v[r - 1] >> 63 ? v[r - 1] & ~(std::uint64_t{1} << 63) : ~v[r - 1];

@@ -1,8 +1,11 @@
 #pragma once
 // Domain decomposition in slabs along the computational frame's x (along the bed): rank r owns
 // the particles, material and boundary, with edge_r ≤ x < edge_{r+1}, the edges cut at equal
-// counts of material particles at the start, and cut anew the same way at a migration when the
-// imbalance (the largest count of owned material over the mean) exceeds rebalance_threshold; the
+// counts of material particles at the start. At a migration they are cut anew when the ranks'
+// busy times since the last one (the phases of the step, waits not counted) are out of balance:
+// the largest over the mean above rebalance_threshold. Each rank then gets a count of material in
+// proportion to the rate it has shown (owned material per busy second), so a slower core, or a
+// slab whose particles cost more, gets fewer (LAMMPS's time-weighted balance does the same); the
 // keys below do not depend on the edges, so neither do the results. Each rank also holds ghost
 // copies of the other ranks' particles within `halo` (≥ the search radius 2h + skin) of its slab:
 // a particle that stays inside the slab until the next neighbour-list build (none moves more than
@@ -30,6 +33,16 @@ namespace gransph {
 
 enum class Ghosts { material, boundary, all };  // which ghosts a forward updates
 
+// Each rank's share of the material for equal busy times, from its count and its busy seconds:
+// its rate (count / busy) over the sum of the rates; and the imbalance, the largest busy time over
+// the mean (1: balanced). When a rank is not measured (no busy time, or no material): equal shares,
+// and the imbalance of the counts.
+struct SlabBalance {
+  std::vector<double> share;
+  double imbalance;
+};
+SlabBalance balance_of(const std::vector<double>& count, const std::vector<double>& busy);
+
 template <int Dim>
 class Slabs {
  public:
@@ -40,8 +53,9 @@ class Slabs {
   // rank's particles and ghosts.
   void distribute(Particles<Dim>& p);
   // Owned particles outside the slab go to their owner; the ghosts are made anew (all fields).
-  // The slabs are cut anew first if they are out of balance.
-  void migrate(Particles<Dim>& p);
+  // The slabs are cut anew first if they are out of balance: `busy_seconds` is this rank's time
+  // in the phases since the last migrate (0: not measured; then the counts decide).
+  void migrate(Particles<Dim>& p, double busy_seconds);
   static constexpr double rebalance_threshold = 1.1;
   // The periodic reorder of the material with search-radius cells `cell` (after migrate).
   void rekey(Particles<Dim>& p, double cell);
@@ -60,15 +74,16 @@ class Slabs {
   const std::vector<std::uint8_t>& ghost() const { return ghost_; }  // per local particle
   std::size_t owned_material() const { return owned_material_; }
   int rebalances() const { return rebalances_; }  // slabs cut anew since the start
-  // The largest count of owned material over the mean (1: balanced), over all ranks.
-  double imbalance() const;
+  // balance_of (below) over all ranks.
+  SlabBalance balance(double busy_seconds) const;
 
  private:
   using Bytes = Communicator::Bytes;
   int owner(double x) const;
-  // The edges at equal counts of the owned material's x over all ranks: the k-th smallest x for
-  // k = n r / ranks, as distribute() cuts them, by bisection with one sum of counts per bit.
-  void cut_at_equal_counts(const Particles<Dim>& p);
+  // The edges at the given shares of the owned material's x over all ranks: the k-th smallest x
+  // for k = n (share_0 + … + share_{r−1}) (k = n r / ranks for equal shares, as distribute() cuts
+  // them), by bisection with one sum of counts per bit.
+  void cut_at_shares(const Particles<Dim>& p, const std::vector<double>& share);
   void move_owned(Particles<Dim>& p);
   void pack(const Particles<Dim>& p, std::size_t i, Bytes& out) const;
   // Makes the ghosts of the owned records `owned` and sets p to owned + ghosts in key order.

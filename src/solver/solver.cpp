@@ -229,11 +229,13 @@ void Solver<Dim>::parallel_neighbours() {
   try {
     if (reorder || !(m[0] < limit * limit)) {
       {
+        const double busy = timers_.total() - busy_at_migrate_;  // the phases since the last migrate
         Stopwatch sw{timers_.neighbours};
-        slabs_->migrate(p_);
+        slabs_->migrate(p_, busy);
         if (reorder) slabs_->rekey(p_, kernel_.support() + nbr_.skin());
       }
       build_neighbours();
+      busy_at_migrate_ = timers_.total();
     } else {
       forward({"x", "u"}, Ghosts::material);  // from kick_drift (a migration sends every field)
       update_neighbours();

@@ -157,6 +157,7 @@ class Solver {
   double c_p_, h_, dx_, rho0_, tan_bed_friction_;
   bool corrected_gradient_, summation_density_;
   mutable std::string held_error_;  // under MPI: fail()'s message until the next reduction
+  double busy_at_migrate_ = 0.0;    // under MPI: timers_.total() at the last migration
   double time_ = 0.0, last_dt_ = 0.0;
   long steps_ = 0;
   std::vector<double> drho_dt_;

@@ -7,6 +7,7 @@ add_executable(unit_tests
   test_terrain.cpp
   test_diagnostics.cpp
   test_schedule.cpp
+  test_slab_balance.cpp
   test_reference.cpp
   test_paraview_script.cpp
 )
