@@ -56,7 +56,7 @@ class Slabs {
   // The slabs are cut anew first if they are out of balance: `busy_seconds` is this rank's time
   // in the phases since the last migrate (0: not measured; then the counts decide).
   void migrate(Particles<Dim>& p, double busy_seconds);
-  static constexpr double rebalance_threshold = 1.1;
+  static constexpr double rebalance_threshold = 1.03;
   // The periodic reorder of the material with search-radius cells `cell` (after migrate).
   void rekey(Particles<Dim>& p, double cell);
   // The ghosts (of `which` kind) get their owners' values of the named fields (registry names).
