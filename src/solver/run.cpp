@@ -317,14 +317,13 @@ RunResult run(const Case& c, const RunOptions& options) {
   };
   auto finish = [&](const std::string& status) {
     summarise(result, status, solver, output, wall());
-    if (comm.parallel()) {
-      const double mine[2] = {solver.timers().total(), comm.seconds()};
-      const Communicator::Bytes all = comm.gather(Communicator::Bytes((const char*)mine, (const char*)(mine + 2)));
-      for (std::size_t k = 0; 2 * (k + 1) * sizeof(double) <= all.size(); ++k) {
-        double v[2];
-        std::memcpy(v, all.data() + 2 * k * sizeof(double), sizeof v);
-        result.rank_phase_seconds.push_back(v[0]), result.rank_communication_seconds.push_back(v[1]);
-      }
+    if (comm.parallel()) {  // each rank fills its own slots of one reduction
+      const int ranks = comm.size(), me = comm.rank();
+      std::vector<double> v(2 * ranks, 0.0);
+      v[me] = solver.timers().total(), v[ranks + me] = comm.seconds();
+      comm.max(v.data(), 2 * ranks);
+      result.rank_phase_seconds.assign(v.begin(), v.begin() + ranks);
+      result.rank_communication_seconds.assign(v.begin() + ranks, v.end());
     }
     const Particles<Dim>& all = solver.all_particles();
     if (root) output.write_deposit_profile(all, solver.kernel());
