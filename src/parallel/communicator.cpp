@@ -83,6 +83,12 @@ int Communicator::max(int v) const {
   if (parallel()) MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   return v;
 }
+std::vector<double> Communicator::each(double v) const {
+  Timed t(seconds_);
+  std::vector<double> all(size_, v);
+  if (parallel()) MPI_Allgather(&v, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, MPI_COMM_WORLD);
+  return all;
+}
 
 std::string Communicator::first_error(const std::string& mine) const {
   if (!parallel()) return mine;
@@ -173,6 +179,7 @@ void Communicator::max(double*, int) const {}
 long Communicator::sum(long v) const { return v; }
 void Communicator::sum(long*, int) const {}
 int Communicator::max(int v) const { return v; }
+std::vector<double> Communicator::each(double v) const { return {v}; }
 std::string Communicator::first_error(const std::string& mine) const { return mine; }
 void Communicator::broadcast(double&, int) const {}
 std::vector<Communicator::Bytes> Communicator::exchange(const std::vector<Bytes>& send,

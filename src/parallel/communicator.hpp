@@ -35,6 +35,8 @@ class Communicator {
   long sum(long v) const;
   void sum(long* v, int n) const;  // element-wise, in place
   int max(int v) const;
+  // Every rank's v, in rank order, on every rank.
+  std::vector<double> each(double v) const;
   // One error for all ranks: the message of the lowest rank that has one ("" on every rank when none).
   std::string first_error(const std::string& mine) const;
   void broadcast(double& v, int root = 0) const;

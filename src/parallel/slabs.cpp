@@ -71,13 +71,13 @@ SlabBalance balance_of(const std::vector<double>& count, const std::vector<doubl
     n += count[r], n_max = std::max(n_max, count[r]);
     measured = measured && busy[r] > 0 && count[r] > 0;
     busy_max = std::max(busy_max, busy[r]), busy_sum += busy[r];
-    if (measured) rate_sum += count[r] / busy[r];
   }
   SlabBalance b{std::vector<double>(ranks, 1.0 / static_cast<double>(ranks)), 1.0};
   if (!measured) {
     if (n > 0) b.imbalance = n_max * static_cast<double>(ranks) / n;
     return b;
   }
+  for (std::size_t r = 0; r < ranks; ++r) rate_sum += count[r] / busy[r];
   for (std::size_t r = 0; r < ranks; ++r) b.share[r] = count[r] / busy[r] / rate_sum;
   b.imbalance = busy_max * static_cast<double>(ranks) / busy_sum;
   return b;
@@ -147,12 +147,7 @@ void Slabs<Dim>::migrate(Particles<Dim>& p, double busy_seconds) {
 
 template <int Dim>
 SlabBalance Slabs<Dim>::balance(double busy_seconds) const {
-  // Each rank fills its own slots of one reduction.
-  const int ranks = comm_.size(), me = comm_.rank();
-  std::vector<double> v(2 * ranks, 0.0);
-  v[me] = static_cast<double>(owned_material_), v[ranks + me] = busy_seconds;
-  comm_.max(v.data(), 2 * ranks);
-  return balance_of({v.begin(), v.begin() + ranks}, {v.begin() + ranks, v.end()});
+  return balance_of(comm_.each(static_cast<double>(owned_material_)), comm_.each(busy_seconds));
 }
 
 template <int Dim>

@@ -74,7 +74,7 @@ class Slabs {
   const std::vector<std::uint8_t>& ghost() const { return ghost_; }  // per local particle
   std::size_t owned_material() const { return owned_material_; }
   int rebalances() const { return rebalances_; }  // slabs cut anew since the start
-  // balance_of (above) of every rank's count and busy seconds: one reduction.
+  // balance_of (above) of every rank's count and busy seconds.
   SlabBalance balance(double busy_seconds) const;
 
  private:

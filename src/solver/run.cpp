@@ -317,13 +317,9 @@ RunResult run(const Case& c, const RunOptions& options) {
   };
   auto finish = [&](const std::string& status) {
     summarise(result, status, solver, output, wall());
-    if (comm.parallel()) {  // each rank fills its own slots of one reduction
-      const int ranks = comm.size(), me = comm.rank();
-      std::vector<double> v(2 * ranks, 0.0);
-      v[me] = solver.timers().total(), v[ranks + me] = comm.seconds();
-      comm.max(v.data(), 2 * ranks);
-      result.rank_phase_seconds.assign(v.begin(), v.begin() + ranks);
-      result.rank_communication_seconds.assign(v.begin() + ranks, v.end());
+    if (comm.parallel()) {
+      result.rank_communication_seconds = comm.each(comm.seconds());
+      result.rank_phase_seconds = comm.each(solver.timers().total());
     }
     const Particles<Dim>& all = solver.all_particles();
     if (root) output.write_deposit_profile(all, solver.kernel());
