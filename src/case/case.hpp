@@ -55,6 +55,8 @@ struct Case {
   std::string kernel, diffusion, velocity_gradient, density_update;
   double eta_min, eta_max;
   double cfl, cfl_viscous, cfl_force, gravity;
+  double substep_increment;  // Λ_max of the stress sub-steps
+  int max_substeps;
   double av_alpha, av_beta, contact_threshold;
   double stress_diffusion;  // ζ of the stress diffusion (Feng et al. 2021)
   int reorder_interval;

@@ -67,12 +67,15 @@ double plastic_multiplier(const DruckerPrager& m, const Tensor3& sigma, const Ma
 
 namespace {
 // Past the apex I₁ = κ/α_φ of a cone: shift the normal stresses back to it (shear unchanged).
-void cut_at_apex(double alpha_phi, double kappa, Tensor3& sigma) {
+// Returns whether it cut.
+bool cut_at_apex(double alpha_phi, double kappa, Tensor3& sigma) {
   const double I1 = sigma.trace();
   if (alpha_phi > 0.0 && -alpha_phi * I1 + kappa < 0.0) {
     const double shift = (I1 - kappa / alpha_phi) / 3.0;
     sigma.diagonal().array() -= shift;
+    return true;
   }
+  return false;
 }
 }  // namespace
 
@@ -114,15 +117,46 @@ StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const M
     dplastic += lambda_dot * dt / std::sqrt(3.0);
   }
   StressUpdate out{sigma + dt * rate, dplastic};
-  out.plastic_strain_increment += tension_crack(m, out.sigma);
-  out.plastic_strain_increment += return_to_yield(m, out.sigma);
+  const bool cut = cut_at_apex(m.alpha_phi, m.kappa, out.sigma);  // tension cracking: Δε̄_p = 0
+  const double returned = return_to_yield(m, out.sigma);
+  out.plastic_strain_increment += returned;
+  out.elastic = !(lambda_dot > 0.0) && !cut && !(returned > 0.0);
+  return out;
+}
+
+template <int Dim>
+int substep_count(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate, double dt,
+                  const Substeps& s) {
+  const double I1 = sigma.trace(), tr = strain_rate.trace();
+  const double radius = std::max(m.kappa - m.alpha_phi * I1, m.kappa - m.alpha_phi * (I1 + 3.0 * m.K * dt * tr));
+  if (!(radius > 0.0) || s.max <= 1) return 1;
+  Mat<Dim> e = strain_rate;
+  e.diagonal().array() -= tr / 3.0;
+  const double e_zz = Dim == 2 ? -tr / 3.0 : 0.0;
+  const double increment = 2.0 * m.G * dt * std::sqrt(0.5 * (e.squaredNorm() + e_zz * e_zz)) / radius;  // Λ
+  return static_cast<int>(std::clamp(std::ceil(increment / s.increment), 1.0, static_cast<double>(s.max)));
+}
+
+template <int Dim>
+StressUpdate integrate_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
+                              const Mat<Dim>& spin, double dt, const Substeps& substeps, const Tensor3& extra_rate) {
+  const StressUpdate whole = update_stress<Dim>(m, sigma, strain_rate, spin, dt, extra_rate);
+  if (whole.elastic) return whole;
+  const int n = substep_count<Dim>(m, sigma, strain_rate, dt, substeps);
+  if (n <= 1) return whole;
+  StressUpdate out{sigma, 0.0, false};
+  for (int k = 0; k < n; ++k) {
+    const StressUpdate part = update_stress<Dim>(m, out.sigma, strain_rate, spin, dt / n, extra_rate);
+    out.sigma = part.sigma;
+    out.plastic_strain_increment += part.plastic_strain_increment;
+  }
   return out;
 }
 
 template <int Dim>
 StressUpdate DruckerPrager::update(const Tensor3& sigma, const Mat<Dim>& strain_rate, const Mat<Dim>& spin,
-                                   double dt, const Tensor3& extra_rate) const {
-  return update_stress<Dim>(*this, sigma, strain_rate, spin, dt, extra_rate);
+                                   double dt, const Substeps& substeps, const Tensor3& extra_rate) const {
+  return integrate_stress<Dim>(*this, sigma, strain_rate, spin, dt, substeps, extra_rate);
 }
 
 template StressUpdate update_stress<2>(const DruckerPrager&, const Tensor3&, const Mat<2>&, const Mat<2>&, double,
@@ -131,9 +165,15 @@ template StressUpdate update_stress<3>(const DruckerPrager&, const Tensor3&, con
                                        const Tensor3&);
 template double plastic_multiplier<2>(const DruckerPrager&, const Tensor3&, const Mat<2>&);
 template double plastic_multiplier<3>(const DruckerPrager&, const Tensor3&, const Mat<3>&);
-template StressUpdate DruckerPrager::update<2>(const Tensor3&, const Mat<2>&, const Mat<2>&, double,
+template int substep_count<2>(const DruckerPrager&, const Tensor3&, const Mat<2>&, double, const Substeps&);
+template int substep_count<3>(const DruckerPrager&, const Tensor3&, const Mat<3>&, double, const Substeps&);
+template StressUpdate integrate_stress<2>(const DruckerPrager&, const Tensor3&, const Mat<2>&, const Mat<2>&, double,
+                                          const Substeps&, const Tensor3&);
+template StressUpdate integrate_stress<3>(const DruckerPrager&, const Tensor3&, const Mat<3>&, const Mat<3>&, double,
+                                          const Substeps&, const Tensor3&);
+template StressUpdate DruckerPrager::update<2>(const Tensor3&, const Mat<2>&, const Mat<2>&, double, const Substeps&,
                                                const Tensor3&) const;
-template StressUpdate DruckerPrager::update<3>(const Tensor3&, const Mat<3>&, const Mat<3>&, double,
+template StressUpdate DruckerPrager::update<3>(const Tensor3&, const Mat<3>&, const Mat<3>&, double, const Substeps&,
                                                const Tensor3&) const;
 
 double DruckerPrager::yield_stress(const Tensor3& sigma) const {

@@ -20,9 +20,10 @@ struct DruckerPrager {
 
   // The material seam (material/material.hpp), defined below. ε̇ and ω of the dimension: in 2D the
   // in-plane tensors (plane strain: their z components are zero).
+  // Over Δt, in sub-steps where it yields (integrate_stress below).
   template <int Dim>
   struct StressUpdate update(const Tensor3& sigma, const Mat<Dim>& strain_rate, const Mat<Dim>& spin, double dt,
-                             const Tensor3& extra_rate) const;
+                             const struct Substeps& substeps, const Tensor3& extra_rate) const;
   double yield_stress(const Tensor3& sigma) const;  // κ + α_φ p_I, p_I = max(−I₁, 0) (I&G 15)
   void limit_wall_contact(Tensor3& sigma) const;    // tension cut at I₁ = 0, then the cone
   double p_wave_speed(double density) const { return std::sqrt((K + 4.0 / 3.0 * G) / density); }
@@ -49,6 +50,7 @@ double yield_function(const DruckerPrager& m, const Tensor3& sigma);
 struct StressUpdate {
   Tensor3 sigma;
   double plastic_strain_increment;  // Δε̄_p = √(⅔ Δe_p:Δe_p), multiplier and corrections
+  bool elastic = false;             // no plastic multiplier, no tension cut, no return: Hooke alone
 };
 
 // One explicit step of the Jaumann stress rate with the plastic multiplier (I&G 3, 9), followed by
@@ -59,6 +61,31 @@ struct StressUpdate {
 template <int Dim>
 StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
                            const Mat<Dim>& spin, double dt, const Tensor3& extra_rate = Tensor3::Zero());
+
+// How a step's stress is integrated where it yields (numerics.substep_increment, max_substeps).
+struct Substeps {
+  double increment = 2.0;  // Λ_max: the largest elastic increment 2GΔt|ė| of a sub-step over the cone's radius
+  int max = 32;            // at most this many sub-steps; 1: one explicit update per step (Bui et al. 2008)
+};
+
+// The sub-steps a yielding step takes: ⌈Λ/Λ_max⌉ (at most `max`), Λ = 2GΔt|ė|/R, ė the deviatoric
+// strain rate (its zz part −tr ε̇/3 too in plane strain), R = κ − α_φ I₁ the cone's radius, the
+// larger of the step's start and of its elastic end I₁ + 3KΔt tr ε̇; 1 where R ≤ 0 throughout (the
+// tension cut-off decides).
+template <int Dim>
+int substep_count(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate, double dt,
+                  const Substeps& s);
+
+// One step of I&G 3 with ε̇ and ω held over Δt: update_stress, or, where that update yields,
+// substep_count equal sub-steps of it. One explicit update loses the stress's direction once
+// Λ > 1 (in a flow Λ ≈ 5 at C_cfl = 0.2), and the flowing strength then falls with Δt, E and Δx;
+// in sub-steps of Λ ≤ Λ_max it does not (cases/README.md, "Stress sub-steps"). An update that stays
+// elastic is kept as it is: its straight path in stress space starts and ends inside the convex
+// cone, so sub-steps would only refine the Jaumann rotation.
+template <int Dim>
+StressUpdate integrate_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
+                              const Mat<Dim>& spin, double dt, const Substeps& substeps,
+                              const Tensor3& extra_rate = Tensor3::Zero());
 
 // Plastic multiplier λ̇ (I&G 9): zero when elastic or unloading.
 template <int Dim>

@@ -2,7 +2,7 @@
 // The material seam: everything the solver, the wall contact, the diffusive term and the
 // diagnostics ask of a constitutive model, and nothing else. A model is a value type with
 //   static Material from_case(const Case&)
-//   StressUpdate update(σ, ε̇, ω, Δt, extra_rate) const   the stress step of one particle
+//   StressUpdate update(σ, ε̇, ω, Δt, substeps, extra_rate) const   the stress step of one particle
 //   double yield_stress(σ) const                        the strength the diffusive term's η uses (I&G 15)
 //   void limit_wall_contact(Tensor3& σ) const           what a wall may carry (no pull, the cone)
 //   double p_wave_speed(ρ) const, bulk_modulus(), shear_modulus()

@@ -328,6 +328,7 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
   const double eta0 = material_.shear_modulus() * dt;  // μ_e Δt (I&G 13)
   const bool moving_walls = case_data_.setup_kind == Setup::simple_shear;
   const double zeta_hc = case_data_.stress_diffusion * h_ * c_p_, eps = 0.01 * h_ * h_;
+  const Substeps substeps{case_data_.substep_increment, case_data_.max_substeps};
   const auto& volume = volume_;
   auto& sigma_new = sigma_new_;
   const std::uint8_t* ghost = ghosts();
@@ -413,7 +414,8 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
     const M spin = 0.5 * (grad_u - grad_u.transpose());         // (I&G 5)
     // Stress diffusion ζ h c_p ∇²σ (Feng et al. 2021, as GeoDualSPHysics and SPHinXsys) joins the
     // elastic trial, before the corrections.
-    const StressUpdate s = material_.template update<Dim>(sigma_a, strain_rate, spin, dt, zeta_hc * laplace_sigma);
+    const StressUpdate s =
+        material_.template update<Dim>(sigma_a, strain_rate, spin, dt, substeps, zeta_hc * laplace_sigma);
     // With the stress diffusion the neighbours still read the old σ_a: written back below.
     (StressDiffusion ? sigma_new[a] : p_.sigma[a]) = s.sigma;
     p_.plastic_strain[a] += s.plastic_strain_increment;

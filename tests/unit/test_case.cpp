@@ -113,7 +113,7 @@ TEST_CASE("bad case files name the file, the key and what is allowed", "[case]")
   CHECK_THAT(error_of(with("material", "dilatancy_angle = 30")), Contains("[material] dilatancy_angle"));
   CHECK_THAT(error_of(with("numerics", "stress_diffusion = 2.0")),
              Contains("[numerics] stress_diffusion") && Contains("stress_diffusion × cfl <= 0.1"));
-  CHECK_NOTHROW(load_case_from_string(with("numerics", "stress_diffusion = 0.5"), "cases/ok.toml"));
+  CHECK_NOTHROW(load_case_from_string(with("numerics", "stress_diffusion = 0.15"), "cases/ok.toml"));
   CHECK_THAT(error_of(minimal, {parse_override("numerics.particle_spacing=0.003")}),
              Contains("--set numerics.particle_spacing=0.003") && Contains("whole particles"));
   CHECK_THAT(error_of(minimal, {parse_override("column.k0=0.05")}), Contains("[column] k0") && Contains("cone"));

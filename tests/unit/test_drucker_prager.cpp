@@ -114,3 +114,78 @@ TEST_CASE("diffusion coefficient: the options and the clip", "[material]") {
   CHECK(diffusion_coefficient(p, m, s, Tensor3::Zero(), 3.0) == 100.0);  // at rest: η_max
   CHECK(diffusion_coefficient(p, m, Tensor3::Zero(), rate, 3.0) == 0.01);  // no pressure: η_min
 }
+
+namespace {
+// A stress on the cone (p = 10 kPa, ψ = 0) whose deviator points 60° away from a pure shear strain
+// rate γ̇ = 2ε̇_xy along the direction (xx − yy)/2 ↔ xy, no spin: with tr ε̇ = 0 and ψ = 0 the cone's
+// radius R stays √J₂ = 3α_φ p, and the exact path turns the deviator onto the shear direction.
+struct ShearTurn {
+  DruckerPrager m = DruckerPrager::from_parameters(1e6, 0.3, 25.0, 0.0, 0.0);
+  double p = 1e4, R = 3.0 * m.alpha_phi * p, gamma_dot = 10.0;
+  Tensor3 sigma() const {
+    Tensor3 s = -p * Tensor3::Identity();
+    const double angle = M_PI / 3.0;  // from the shear direction: s_xx = −s_yy = R cos, s_xy = R sin
+    s(0, 0) += R * std::sin(angle), s(1, 1) -= R * std::sin(angle);
+    s(0, 1) = s(1, 0) = R * std::cos(angle);
+    return s;
+  }
+  Mat<2> rate() const { return (Mat<2>() << 0.0, 0.5 * gamma_dot, 0.5 * gamma_dot, 0.0).finished(); }
+  // The step of elastic increment Λ = 2GΔt|ė|/R (|ė| = γ̇/2)
+  double dt_of(double increment) const { return increment * R / (2.0 * m.G * 0.5 * gamma_dot); }
+};
+}  // namespace
+
+TEST_CASE("stress sub-steps: the integrated stress does not depend on the step", "[material]") {
+  const ShearTurn c;
+  const Tensor3 start = c.sigma();
+  REQUIRE(std::abs(yield_function(c.m, start)) < 1e-9 * c.p);
+  const Mat<2> rate = c.rate(), spin = Mat<2>::Zero();
+  // Over a total elastic increment Λ = 4 (a flow's step at C_cfl ≈ 0.2): the reference is 20 000
+  // explicit updates of Λ = 2e-4 each. The exact path turns the deviator by 2 atan(tan 30° e^{−4}),
+  // from 60° to 1.2° off the shear direction.
+  const double T = c.dt_of(4.0);
+  Tensor3 reference = start;
+  double reference_plastic = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const StressUpdate u = update_stress<2>(c.m, reference, rate, spin, T / 20000);
+    reference = u.sigma, reference_plastic += u.plastic_strain_increment;
+  }
+  const double exact_normal = std::sin(2.0 * std::atan(std::tan(M_PI / 6.0) * std::exp(-4.0)));
+  REQUIRE(reference(0, 0) + c.p == Approx(c.R * exact_normal).epsilon(0.01));
+  // The error in the deviator, over R
+  auto error = [&](const Tensor3& s) { return (s - reference).norm() / c.R; };
+  // One step of Λ = 4 in sub-steps of Λ ≤ 2 (2 sub-steps), ≤ 0.5 (8) and ≤ 0.125 (32): the error
+  // falls with the sub-step (first order at the finest).
+  const StressUpdate coarse = integrate_stress<2>(c.m, start, rate, spin, T, Substeps{2.0, 32});
+  const StressUpdate medium = integrate_stress<2>(c.m, start, rate, spin, T, Substeps{0.5, 32});
+  const StressUpdate fine = integrate_stress<2>(c.m, start, rate, spin, T, Substeps{0.125, 32});
+  CHECK(substep_count<2>(c.m, start, rate, T, Substeps{0.5, 32}) == 8);
+  // One explicit update of Λ = 4 (max_substeps = 1, Bui et al.): λ̇ of the start removes the part of
+  // the increment along the start's deviator and leaves the rest.
+  const StressUpdate single = integrate_stress<2>(c.m, start, rate, spin, T, Substeps{2.0, 1});
+  INFO("deviator error / R: one update " << error(single.sigma) << ", Λ_max 2: " << error(coarse.sigma)
+                                          << ", 0.5: " << error(medium.sigma) << ", 0.125: " << error(fine.sigma));
+  CHECK(error(fine.sigma) < 0.5 * error(medium.sigma));
+  CHECK(error(medium.sigma) < error(coarse.sigma));
+  CHECK(error(coarse.sigma) < 0.1 * error(single.sigma));  // 0.03 against 0.37 of R
+  CHECK(error(fine.sigma) < 0.01);
+  CHECK(fine.plastic_strain_increment == Approx(reference_plastic).epsilon(0.01));
+}
+
+TEST_CASE("stress sub-steps: an elastic step is one explicit update; no sub-steps in tension", "[material]") {
+  const ShearTurn c;
+  Tensor3 inside = c.sigma();
+  inside(0, 1) *= 0.5, inside(1, 0) *= 0.5, inside(0, 0) = inside(1, 1) = -c.p;  // well inside the cone
+  const double dt = c.dt_of(0.1);
+  const StressUpdate one = update_stress<2>(c.m, inside, c.rate(), Mat<2>::Zero(), dt);
+  const StressUpdate sub = integrate_stress<2>(c.m, inside, c.rate(), Mat<2>::Zero(), dt, Substeps{1e-3, 32});
+  REQUIRE(one.elastic);
+  CHECK((sub.sigma - one.sigma).norm() == 0.0);
+  CHECK(sub.plastic_strain_increment == 0.0);
+  // At the apex and dilating (tr ε̇ > 0): no cone to resolve, one update.
+  Mat<2> dilating = c.rate();
+  dilating(0, 0) = dilating(1, 1) = 1.0;
+  CHECK(substep_count<2>(c.m, Tensor3::Zero(), dilating, dt, Substeps{2.0, 32}) == 1);
+  // The cap
+  CHECK(substep_count<2>(c.m, c.sigma(), c.rate(), c.dt_of(1000.0), Substeps{2.0, 32}) == 32);
+}
