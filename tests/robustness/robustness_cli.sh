@@ -93,7 +93,8 @@ expect "unstable case" 3 "simulation failed: at t = .* s \(step [0-9]+\): the ti
 grep -q '"status": "failed: at t = ' "$work/unstable/run.json" && pass || fail "run.json status of the unstable run"
 # ... and the remedy it names works on that run: --restart with smaller time-step factors.
 expect "restart of the blown-up run with a smaller cfl" 0 "" -- \
-  run --restart "$work/unstable" --set numerics.diffusion=artificial_viscosity --set numerics.av_alpha=10 --set numerics.av_beta=10
+  run --restart "$work/unstable" --set numerics.diffusion=artificial_viscosity --set numerics.av_alpha=10 --set numerics.av_beta=10 \
+  --set numerics.cfl=0.2
 grep -q '"status": "completed"' "$work/unstable/run.json" && pass || fail "run.json status after the restart with a smaller cfl"
 expect "short bed" 3 "particle [0-9]+ has passed the end of the bed .*likely cause: the bed is too short .*kept: the last good frame" -- \
   run --out "$work/short" --set bed.length=0.05 --set bed.inclination=30
