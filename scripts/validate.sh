@@ -92,7 +92,7 @@ run block_flow E0.1MPa    $BG material.youngs_modulus=1e5
 run block_flow E10MPa     $BG material.youngs_modulus=1e7
 run block_flow none       $BG numerics.diffusion=none
 run block_flow none_zeta0.1 $BG numerics.diffusion=none numerics.stress_diffusion=0.1
-run block_flow none_zeta0.5 $BG numerics.diffusion=none numerics.stress_diffusion=0.5
+run block_flow none_zeta0.5 $BG numerics.diffusion=none numerics.stress_diffusion=0.5 numerics.cfl=0.2  # ζ C_cfl ≤ 0.1
 run block_flow dp_zeta0.1 $BG numerics.stress_diffusion=0.1
 # --- validation: Bui et al. (2008) ----------------------------------------------------------
 run bui2008 dx4mm         $BUI numerics.particle_spacing=0.004
