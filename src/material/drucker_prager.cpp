@@ -95,33 +95,49 @@ double return_to_yield(const DruckerPrager& m, Tensor3& sigma) {
   return (1.0 - r) * sqrtJ2 / (std::sqrt(3.0) * m.G);
 }
 
+namespace {
+// The stress rate of I&G 3 at σ: the elastic trial with the Jaumann terms, less λ̇ (I&G 9) times the
+// plastic part; a sub-step and its whole step share the one at their common start.
+struct StressRate {
+  Tensor3 rate;
+  double lambda_dot;
+};
+
 template <int Dim>
-StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
-                           const Mat<Dim>& spin, double dt, const Tensor3& extra_rate) {
-  const Tensor3 I = Tensor3::Identity();
+StressRate stress_rate(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate, const Mat<Dim>& spin,
+                       const Tensor3& extra_rate) {
   // Elastic trial rate with the Jaumann terms (I&G 3): ωσ − σω and 2μ_e ε̇ on the dimension's block
   // (plane strain: ω, ε̇ and σ's out-of-plane shear are zero, so the rest of ωσ − σω is).
   const Mat<Dim> sigma_d = sigma.template topLeftCorner<Dim, Dim>();
-  Tensor3 rate = embed<Dim>(Mat<Dim>(spin * sigma_d - sigma_d * spin));
-  rate.diagonal().array() += m.lambda_e * strain_rate.trace();
-  rate.template topLeftCorner<Dim, Dim>() += 2.0 * m.G * strain_rate;
-  rate += extra_rate;
-  double dplastic = 0.0;
+  StressRate r{embed<Dim>(Mat<Dim>(spin * sigma_d - sigma_d * spin)), 0.0};
+  r.rate.diagonal().array() += m.lambda_e * strain_rate.trace();
+  r.rate.template topLeftCorner<Dim, Dim>() += 2.0 * m.G * strain_rate;
+  r.rate += extra_rate;
   const Invariants v = invariants(sigma);
-  const double lambda_dot = plastic_multiplier_of<Dim>(m, v, strain_rate);
-  if (lambda_dot > 0.0) {
-    const double sqrtJ2 = std::sqrt(v.J2);
+  r.lambda_dot = plastic_multiplier_of<Dim>(m, v, strain_rate);
+  if (r.lambda_dot > 0.0) {
     // λ_e tr(∂g/∂σ) I + 2μ_e ∂g/∂σ = 3K α_ψ I + (G/√J₂) s
-    rate -= lambda_dot * (3.0 * m.K * m.alpha_psi * I + (m.G / sqrtJ2) * v.s);
-    // ė_p = λ̇ s/(2√J₂): √(⅔ ė_p:ė_p) = λ̇/√3
-    dplastic += lambda_dot * dt / std::sqrt(3.0);
+    r.rate -= r.lambda_dot * (3.0 * m.K * m.alpha_psi * Tensor3::Identity() + (m.G / std::sqrt(v.J2)) * v.s);
   }
-  StressUpdate out{sigma + dt * rate, dplastic};
+  return r;
+}
+
+// σ + Δt σ̇, then the corrections of Bui et al. (2008).
+StressUpdate advance(const DruckerPrager& m, const Tensor3& sigma, const StressRate& r, double dt) {
+  // ė_p = λ̇ s/(2√J₂): √(⅔ ė_p:ė_p) = λ̇/√3
+  StressUpdate out{sigma + dt * r.rate, r.lambda_dot > 0.0 ? r.lambda_dot * dt / std::sqrt(3.0) : 0.0};
   const bool cut = cut_at_apex(m.alpha_phi, m.kappa, out.sigma);  // tension cracking: Δε̄_p = 0
   const double returned = return_to_yield(m, out.sigma);
   out.plastic_strain_increment += returned;
-  out.elastic = !(lambda_dot > 0.0) && !cut && !(returned > 0.0);
+  out.elastic = !(r.lambda_dot > 0.0) && !cut && !(returned > 0.0);
   return out;
+}
+}  // namespace
+
+template <int Dim>
+StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
+                           const Mat<Dim>& spin, double dt, const Tensor3& extra_rate) {
+  return advance(m, sigma, stress_rate<Dim>(m, sigma, strain_rate, spin, extra_rate), dt);
 }
 
 template <int Dim>
@@ -140,16 +156,18 @@ int substep_count(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& 
 template <int Dim>
 StressUpdate integrate_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
                               const Mat<Dim>& spin, double dt, const Substeps& substeps, const Tensor3& extra_rate) {
-  const StressUpdate whole = update_stress<Dim>(m, sigma, strain_rate, spin, dt, extra_rate);
+  const StressRate start = stress_rate<Dim>(m, sigma, strain_rate, spin, extra_rate);
+  const StressUpdate whole = advance(m, sigma, start, dt);
   if (whole.elastic) return whole;
   const int n = substep_count<Dim>(m, sigma, strain_rate, dt, substeps);
   if (n <= 1) return whole;
-  StressUpdate out{sigma, 0.0, false};
-  for (int k = 0; k < n; ++k) {
+  StressUpdate out = advance(m, sigma, start, dt / n);  // the first sub-step: the same rate
+  for (int k = 1; k < n; ++k) {
     const StressUpdate part = update_stress<Dim>(m, out.sigma, strain_rate, spin, dt / n, extra_rate);
     out.sigma = part.sigma;
     out.plastic_strain_increment += part.plastic_strain_increment;
   }
+  out.elastic = false;
   return out;
 }
 
