@@ -96,20 +96,36 @@ double return_to_yield(const DruckerPrager& m, Tensor3& sigma) {
 }
 
 namespace {
-// The stress rate of I&G 3 at σ: the elastic trial with the Jaumann terms, less λ̇ (I&G 9) times the
-// plastic part; a sub-step and its whole step share the one at their common start.
+// The update of I&G 3 on two representations of σ: the full 3×3 tensor (3D), and in plane strain
+// (2D) its four components xx, yy, xy, zz — σ_xz = σ_yz = 0 stay zero, as ε̇ and ω have no z
+// parts — with the same formulas written out (no 3×3 products: a sub-stepped 2D update costs a
+// third). tests/unit/test_drucker_prager.cpp holds the two to each other.
+struct PlaneStress {
+  double xx, yy, xy, zz;
+  double trace() const { return xx + yy + zz; }
+};
+PlaneStress plane(const Tensor3& t) { return {t(0, 0), t(1, 1), t(0, 1), t(2, 2)}; }
+Tensor3 full(const PlaneStress& p) {
+  Tensor3 t = Tensor3::Zero();
+  t(0, 0) = p.xx, t(1, 1) = p.yy, t(2, 2) = p.zz, t(0, 1) = t(1, 0) = p.xy;
+  return t;
+}
+
+// The stress rate at σ: the elastic trial with the Jaumann terms, less λ̇ (I&G 9) times the plastic
+// part; a sub-step and its whole step share the one at their common start.
+template <class S>
 struct StressRate {
-  Tensor3 rate;
+  S rate;
   double lambda_dot;
 };
 
 template <int Dim>
-StressRate stress_rate(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate, const Mat<Dim>& spin,
-                       const Tensor3& extra_rate) {
+StressRate<Tensor3> stress_rate(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
+                                const Mat<Dim>& spin, const Tensor3& extra_rate) {
   // Elastic trial rate with the Jaumann terms (I&G 3): ωσ − σω and 2μ_e ε̇ on the dimension's block
   // (plane strain: ω, ε̇ and σ's out-of-plane shear are zero, so the rest of ωσ − σω is).
   const Mat<Dim> sigma_d = sigma.template topLeftCorner<Dim, Dim>();
-  StressRate r{embed<Dim>(Mat<Dim>(spin * sigma_d - sigma_d * spin)), 0.0};
+  StressRate<Tensor3> r{embed<Dim>(Mat<Dim>(spin * sigma_d - sigma_d * spin)), 0.0};
   r.rate.diagonal().array() += m.lambda_e * strain_rate.trace();
   r.rate.template topLeftCorner<Dim, Dim>() += 2.0 * m.G * strain_rate;
   r.rate += extra_rate;
@@ -122,22 +138,116 @@ StressRate stress_rate(const DruckerPrager& m, const Tensor3& sigma, const Mat<D
   return r;
 }
 
-// σ + Δt σ̇, then the corrections of Bui et al. (2008).
-StressUpdate advance(const DruckerPrager& m, const Tensor3& sigma, const StressRate& r, double dt) {
+// The same in plane strain, ω = [[0, w], [−w, 0]].
+StressRate<PlaneStress> stress_rate(const DruckerPrager& m, const PlaneStress& s, const Mat<2>& strain_rate,
+                                    const Mat<2>& spin, const PlaneStress& extra) {
+  const double w = spin(0, 1), e_xx = strain_rate(0, 0), e_yy = strain_rate(1, 1), e_xy = strain_rate(0, 1);
+  const double volumetric = m.lambda_e * (e_xx + e_yy), two_G = 2.0 * m.G;
+  StressRate<PlaneStress> r{{2.0 * w * s.xy + volumetric + two_G * e_xx + extra.xx,    // (ωσ − σω)_xx = 2w σ_xy
+                             -2.0 * w * s.xy + volumetric + two_G * e_yy + extra.yy,   // (ωσ − σω)_yy = −2w σ_xy
+                             w * (s.yy - s.xx) + two_G * e_xy + extra.xy,              // (ωσ − σω)_xy
+                             volumetric + extra.zz},
+                            0.0};
+  // λ̇ of I&G 9 (as plastic_multiplier_of)
+  const double I1 = s.trace(), mean = I1 / 3.0;
+  const double s_xx = s.xx - mean, s_yy = s.yy - mean, s_zz = s.zz - mean;
+  const double sqrtJ2 = std::sqrt(0.5 * (s_xx * s_xx + s_yy * s_yy + s_zz * s_zz) + s.xy * s.xy);
+  const double scale = m.kappa - m.alpha_phi * I1;
+  if (sqrtJ2 <= 1e-12 * std::abs(scale) || scale <= 0.0) return r;
+  if (sqrtJ2 + m.alpha_phi * I1 - m.kappa < -1e-9 * scale) return r;  // inside the cone: elastic
+  const double s_rate = s_xx * e_xx + s_yy * e_yy + 2.0 * s.xy * e_xy;  // s:ε̇
+  const double lambda_dot = (3.0 * m.K * m.alpha_phi * (e_xx + e_yy) + (m.G / sqrtJ2) * s_rate) /
+                            (9.0 * m.K * m.alpha_phi * m.alpha_psi + m.G);
+  if (!(lambda_dot > 0.0)) return r;  // unloading is elastic
+  r.lambda_dot = lambda_dot;
+  const double volumetric_p = lambda_dot * 3.0 * m.K * m.alpha_psi, deviatoric_p = lambda_dot * m.G / sqrtJ2;
+  r.rate.xx -= volumetric_p + deviatoric_p * s_xx;
+  r.rate.yy -= volumetric_p + deviatoric_p * s_yy;
+  r.rate.zz -= volumetric_p + deviatoric_p * s_zz;
+  r.rate.xy -= deviatoric_p * s.xy;
+  return r;
+}
+
+// The corrections of Bui et al. (2008) in plane strain (as cut_at_apex and return_to_yield).
+bool cut_at_apex(double alpha_phi, double kappa, PlaneStress& s) {
+  const double I1 = s.trace();
+  if (!(alpha_phi > 0.0 && -alpha_phi * I1 + kappa < 0.0)) return false;
+  const double shift = (I1 - kappa / alpha_phi) / 3.0;
+  s.xx -= shift, s.yy -= shift, s.zz -= shift;
+  return true;
+}
+double return_to_yield(const DruckerPrager& m, PlaneStress& s) {
+  const double I1 = s.trace(), mean = I1 / 3.0;
+  const double s_xx = s.xx - mean, s_yy = s.yy - mean, s_zz = s.zz - mean;
+  const double sqrtJ2 = std::sqrt(0.5 * (s_xx * s_xx + s_yy * s_yy + s_zz * s_zz) + s.xy * s.xy);
+  const double limit = -m.alpha_phi * I1 + m.kappa;
+  if (sqrtJ2 <= limit) return 0.0;
+  const double r = limit > 0.0 ? limit / sqrtJ2 : 0.0;
+  s = {r * s_xx + mean, r * s_yy + mean, r * s.xy, r * s_zz + mean};
+  return (1.0 - r) * sqrtJ2 / (std::sqrt(3.0) * m.G);
+}
+
+PlaneStress operator+(const PlaneStress& a, const PlaneStress& b) { return {a.xx + b.xx, a.yy + b.yy, a.xy + b.xy, a.zz + b.zz}; }
+PlaneStress operator*(double k, const PlaneStress& a) { return {k * a.xx, k * a.yy, k * a.xy, k * a.zz}; }
+
+// σ + Δt σ̇, then the corrections of Bui et al. (2008), on either representation.
+template <class S>
+struct Advanced {
+  S sigma;
+  double plastic_strain_increment;
+  bool elastic;
+};
+template <class S>
+Advanced<S> advance(const DruckerPrager& m, const S& sigma, const StressRate<S>& r, double dt) {
   // ė_p = λ̇ s/(2√J₂): √(⅔ ė_p:ė_p) = λ̇/√3
-  StressUpdate out{sigma + dt * r.rate, r.lambda_dot > 0.0 ? r.lambda_dot * dt / std::sqrt(3.0) : 0.0};
+  Advanced<S> out{sigma + dt * r.rate, r.lambda_dot > 0.0 ? r.lambda_dot * dt / std::sqrt(3.0) : 0.0, false};
   const bool cut = cut_at_apex(m.alpha_phi, m.kappa, out.sigma);  // tension cracking: Δε̄_p = 0
   const double returned = return_to_yield(m, out.sigma);
   out.plastic_strain_increment += returned;
   out.elastic = !(r.lambda_dot > 0.0) && !cut && !(returned > 0.0);
   return out;
 }
+
+// The whole step, or where it yields n(σ) sub-steps, the first with the whole step's rate.
+template <class S, class RateOf>
+Advanced<S> integrate(const DruckerPrager& m, const S& sigma, RateOf&& rate_of, int n_if_yielding, double dt) {
+  const StressRate<S> start = rate_of(sigma);
+  const Advanced<S> whole = advance(m, sigma, start, dt);
+  if (whole.elastic || n_if_yielding <= 1) return whole;
+  const int n = n_if_yielding;
+  Advanced<S> out = advance(m, sigma, start, dt / n);
+  for (int k = 1; k < n; ++k) {
+    const Advanced<S> part = advance(m, out.sigma, rate_of(out.sigma), dt / n);
+    out.sigma = part.sigma;
+    out.plastic_strain_increment += part.plastic_strain_increment;
+  }
+  out.elastic = false;
+  return out;
+}
+
+// integrate on the dimension's representation; n_if_yielding 1: one explicit update.
+template <int Dim>
+StressUpdate integrate_on(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
+                          const Mat<Dim>& spin, double dt, int n_if_yielding, const Tensor3& extra_rate) {
+  if constexpr (Dim == 2) {
+    const PlaneStress extra = plane(extra_rate);
+    const auto a = integrate(
+        m, plane(sigma), [&](const PlaneStress& s) { return stress_rate(m, s, strain_rate, spin, extra); },
+        n_if_yielding, dt);
+    return {full(a.sigma), a.plastic_strain_increment, a.elastic};
+  } else {
+    const auto a = integrate(
+        m, sigma, [&](const Tensor3& s) { return stress_rate<Dim>(m, s, strain_rate, spin, extra_rate); },
+        n_if_yielding, dt);
+    return {a.sigma, a.plastic_strain_increment, a.elastic};
+  }
+}
 }  // namespace
 
 template <int Dim>
 StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
                            const Mat<Dim>& spin, double dt, const Tensor3& extra_rate) {
-  return advance(m, sigma, stress_rate<Dim>(m, sigma, strain_rate, spin, extra_rate), dt);
+  return integrate_on<Dim>(m, sigma, strain_rate, spin, dt, 1, extra_rate);
 }
 
 template <int Dim>
@@ -156,19 +266,8 @@ int substep_count(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& 
 template <int Dim>
 StressUpdate integrate_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
                               const Mat<Dim>& spin, double dt, const Substeps& substeps, const Tensor3& extra_rate) {
-  const StressRate start = stress_rate<Dim>(m, sigma, strain_rate, spin, extra_rate);
-  const StressUpdate whole = advance(m, sigma, start, dt);
-  if (whole.elastic) return whole;
-  const int n = substep_count<Dim>(m, sigma, strain_rate, dt, substeps);
-  if (n <= 1) return whole;
-  StressUpdate out = advance(m, sigma, start, dt / n);  // the first sub-step: the same rate
-  for (int k = 1; k < n; ++k) {
-    const StressUpdate part = update_stress<Dim>(m, out.sigma, strain_rate, spin, dt / n, extra_rate);
-    out.sigma = part.sigma;
-    out.plastic_strain_increment += part.plastic_strain_increment;
-  }
-  out.elastic = false;
-  return out;
+  return integrate_on<Dim>(m, sigma, strain_rate, spin, dt, substep_count<Dim>(m, sigma, strain_rate, dt, substeps),
+                           extra_rate);
 }
 
 template <int Dim>

@@ -189,3 +189,52 @@ TEST_CASE("stress sub-steps: an elastic step is one explicit update; no sub-step
   // The cap
   CHECK(substep_count<2>(c.m, c.sigma(), c.rate(), c.dt_of(1000.0), Substeps{2.0, 32}) == 32);
 }
+
+namespace {
+// Whether the sub-steps of integrate_stress pass through the apex of the cone (the 3D update's path).
+bool touched_apex(const DruckerPrager& m, const Tensor3& sigma, const Mat<2>& rate, const Mat<2>& spin, double dt,
+                  const Substeps& sub) {
+  const int n = substep_count<2>(m, sigma, rate, dt, sub);
+  Tensor3 s = sigma;
+  for (int k = 0; k < n; ++k) {
+    s = update_stress<3>(m, s, Mat<3>(embed<2>(rate)), Mat<3>(embed<2>(spin)), dt / n).sigma;
+    if (m.is_stress_free(s, 1e-6 * 1e4)) return true;
+  }
+  return false;
+}
+}  // namespace
+
+TEST_CASE("the plane-strain update is the 3D update of a plane-strain state, to round-off", "[material]") {
+  // Dim = 2 works on σ_xx, σ_yy, σ_xy, σ_zz alone; the 3D update of the same state, with ε̇ and ω
+  // embedded (no z parts), must give the same stress and plastic strain: random states inside, on
+  // and past the cone, loading and unloading, with cohesion and dilatancy, one update and sub-steps.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int yielded = 0, substepped = 0;
+  for (double c : {0.0, 300.0}) {
+    const auto m = DruckerPrager::from_parameters(2e6, 0.3, 30.0, 8.0, c);
+    for (int k = 0; k < 5000; ++k) {
+      const Tensor3 sigma = random_stress(rng, 1e4);
+      Mat<2> grad;
+      grad << u(rng), u(rng), u(rng), u(rng);
+      const Mat<2> rate = 0.5 * (grad + grad.transpose()), spin = 0.5 * (grad - grad.transpose());
+      const double dt = 1e-4 * (1.0 + 9.0 * (u(rng) + 1.0));
+      const Substeps sub{2.0, 32};
+      const StressUpdate a = integrate_stress<2>(m, sigma, rate, spin, dt, sub);
+      const StressUpdate b = integrate_stress<3>(m, sigma, Mat<3>(embed<2>(rate)), Mat<3>(embed<2>(spin)), dt, sub);
+      // A path through the apex (stress-free) is the one exception: there the cone's radius
+      // κ − α_φ I₁ is round-off, and its sign decides whether λ̇ applies in the next sub-step (with
+      // dilatancy it moves the pressure, and the strain is booked to λ̇ or to the return).
+      const bool apex = touched_apex(m, sigma, rate, spin, dt, sub);
+      if (apex) continue;
+      REQUIRE((a.sigma - b.sigma).norm() <= 1e-12 * (1e4 + sigma.norm()));
+      REQUIRE(a.plastic_strain_increment == Approx(b.plastic_strain_increment).epsilon(1e-9).margin(1e-15));
+      REQUIRE(a.elastic == b.elastic);
+      yielded += !a.elastic;
+      substepped += substep_count<2>(m, sigma, rate, dt, sub) > 1 && !a.elastic;
+    }
+  }
+  INFO("yielding away from the apex " << yielded << ", of them in sub-steps " << substepped);
+  CHECK(yielded > 1000);    // the compared states are not all elastic ...
+  CHECK(substepped > 200);  // ... and some hundreds of them take sub-steps (372)
+}

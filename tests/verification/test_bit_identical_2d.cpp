@@ -5,9 +5,11 @@
 // second part regrouped floating-point operations (round-off only: see its commit); where the
 // physics or the round-off changes on purpose, regenerate them (GRANSPH_PRINT_STATE_HASH=1 prints the
 // new values) and say so in the commit. Frames are a function of this state, so equal hashes mean bit-identical frames.
-// Issue 14's stress sub-steps and C_cfl = 0.6 changed the defaults on purpose: the old hashes are kept
-// for the old scheme (numerics.cfl = 0.2, max_substeps = 1, which reproduce it exactly), and a second
-// set, printed by the solver of that change, holds the defaults.
+// Issue 14's stress sub-steps and C_cfl = 0.6 changed the defaults on purpose: the first hash of each
+// variant holds the old scheme (numerics.cfl = 0.2, max_substeps = 1), the second the defaults. Both
+// were printed again when the 2D update moved to the four plane-strain components (round-off only:
+// tests/unit/test_drucker_prager.cpp holds it to the 3D update of the same state; the 5 mm Bui
+// column's frames at C_cfl = 0.2 stay identical in every bit over their first 0.01 s).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -59,7 +61,7 @@ struct Variant {
   const char* file;  // under cases/
   Overrides overrides;
   int steps;
-  std::uint64_t hash;            // with `before` (below): the solver before the stress sub-steps
+  std::uint64_t hash;            // with `before` (below): the old scheme, one update per step at C_cfl 0.2
   std::uint64_t hash_substeps;   // at the defaults, with the stress sub-steps (issue 14)
 };
 
@@ -88,19 +90,19 @@ void check_variants(const std::vector<Variant>& variants, const Overrides& prefi
 // Coarse spacings keep each variant to a second or two; 600 steps pass six reorders.
 std::vector<Variant> variants_2d() {
   return {
-      {"inclined_collapse.toml", {}, 600, 0x955fef317d0ba71full, 0x30eaf7d5e1547592ull},
+      {"inclined_collapse.toml", {}, 600, 0xea6d7eb169942b10ull, 0x912cf38747fcddb9ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "friction"},
-                                  {"numerics.diffusion", "none"}}, 600, 0xe4a36e82e5ff597eull, 0xfab031b37389ff1bull},
+                                  {"numerics.diffusion", "none"}}, 600, 0x8996d4758727c2b4ull, 0x96a384c5df142ca0ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "free-slip"},
                                   {"numerics.diffusion", "artificial_viscosity"}, {"numerics.kernel", "wendland_c2"}},
-       600, 0x90e17b6c684781e1ull, 0xb2158c9737596c59ull},
+       600, 0x76b09a6e268627f4ull, 0x86795ac587ed2b29ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"numerics.density", "continuity"},
                                   {"numerics.velocity_gradient", "standard"}, {"numerics.diffusion", "mc"},
                                   {"numerics.stress_diffusion", "0.1"}, {"material.cohesion", "200"}},
-       600, 0x10795c5efc8b14ffull, 0x85e7d70f117276b1ull},
-      {"column_collapse_bui2008.toml", {{"numerics.particle_spacing", "0.005"}}, 600, 0xf5c0439d3c9ec426ull, 0x1c65476d0665a537ull},
-      {"simple_shear.toml", {}, 600, 0x9b860a3c400321b6ull, 0x3ef468c68534fdacull},
-      {"validation/block_slope_35_granular.toml", {{"numerics.particle_spacing", "0.004"}}, 600, 0xed208d8bc3dd2ecaull, 0xf26e5a5b329e9f1full},
+       600, 0x9b4b22439510af20ull, 0x3e2e4afbb2fb6c98ull},
+      {"column_collapse_bui2008.toml", {{"numerics.particle_spacing", "0.005"}}, 600, 0x81b29f7af652b08aull, 0x9f8c84ecce0c4260ull},
+      {"simple_shear.toml", {}, 600, 0x62c752dbcb231d90ull, 0x1a396ee219975d94ull},
+      {"validation/block_slope_35_granular.toml", {{"numerics.particle_spacing", "0.004"}}, 600, 0xd7aa38374a29ee1full, 0x69722e8707b9794bull},
   };
 }
 
