@@ -208,13 +208,14 @@ Advanced<S> advance(const DruckerPrager& m, const S& sigma, const StressRate<S>&
   return out;
 }
 
-// The whole step, or where it yields n(σ) sub-steps, the first with the whole step's rate.
-template <class S, class RateOf>
-Advanced<S> integrate(const DruckerPrager& m, const S& sigma, RateOf&& rate_of, int n_if_yielding, double dt) {
+// The whole step, or where it yields count() sub-steps, the first with the whole step's rate.
+template <class S, class RateOf, class Count>
+Advanced<S> integrate(const DruckerPrager& m, const S& sigma, RateOf&& rate_of, Count&& count, double dt) {
   const StressRate<S> start = rate_of(sigma);
   const Advanced<S> whole = advance(m, sigma, start, dt);
-  if (whole.elastic || n_if_yielding <= 1) return whole;
-  const int n = n_if_yielding;
+  if (whole.elastic) return whole;
+  const int n = count();
+  if (n <= 1) return whole;
   Advanced<S> out = advance(m, sigma, start, dt / n);
   for (int k = 1; k < n; ++k) {
     const Advanced<S> part = advance(m, out.sigma, rate_of(out.sigma), dt / n);
@@ -225,20 +226,22 @@ Advanced<S> integrate(const DruckerPrager& m, const S& sigma, RateOf&& rate_of, 
   return out;
 }
 
-// integrate on the dimension's representation; n_if_yielding 1: one explicit update.
+// integrate on the dimension's representation, with substep_count where it yields (`substeps`
+// null: one explicit update).
 template <int Dim>
 StressUpdate integrate_on(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
-                          const Mat<Dim>& spin, double dt, int n_if_yielding, const Tensor3& extra_rate) {
+                          const Mat<Dim>& spin, double dt, const Substeps* substeps, const Tensor3& extra_rate) {
+  auto count = [&] { return substeps ? substep_count<Dim>(m, sigma, strain_rate, dt, *substeps) : 1; };
   if constexpr (Dim == 2) {
     const PlaneStress extra = plane(extra_rate);
     const auto a = integrate(
-        m, plane(sigma), [&](const PlaneStress& s) { return stress_rate(m, s, strain_rate, spin, extra); },
-        n_if_yielding, dt);
+        m, plane(sigma), [&](const PlaneStress& s) { return stress_rate(m, s, strain_rate, spin, extra); }, count,
+        dt);
     return {full(a.sigma), a.plastic_strain_increment, a.elastic};
   } else {
     const auto a = integrate(
-        m, sigma, [&](const Tensor3& s) { return stress_rate<Dim>(m, s, strain_rate, spin, extra_rate); },
-        n_if_yielding, dt);
+        m, sigma, [&](const Tensor3& s) { return stress_rate<Dim>(m, s, strain_rate, spin, extra_rate); }, count,
+        dt);
     return {a.sigma, a.plastic_strain_increment, a.elastic};
   }
 }
@@ -247,7 +250,7 @@ StressUpdate integrate_on(const DruckerPrager& m, const Tensor3& sigma, const Ma
 template <int Dim>
 StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
                            const Mat<Dim>& spin, double dt, const Tensor3& extra_rate) {
-  return integrate_on<Dim>(m, sigma, strain_rate, spin, dt, 1, extra_rate);
+  return integrate_on<Dim>(m, sigma, strain_rate, spin, dt, nullptr, extra_rate);
 }
 
 template <int Dim>
@@ -266,8 +269,7 @@ int substep_count(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& 
 template <int Dim>
 StressUpdate integrate_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
                               const Mat<Dim>& spin, double dt, const Substeps& substeps, const Tensor3& extra_rate) {
-  return integrate_on<Dim>(m, sigma, strain_rate, spin, dt, substep_count<Dim>(m, sigma, strain_rate, dt, substeps),
-                           extra_rate);
+  return integrate_on<Dim>(m, sigma, strain_rate, spin, dt, &substeps, extra_rate);
 }
 
 template <int Dim>
