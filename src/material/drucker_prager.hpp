@@ -62,10 +62,11 @@ template <int Dim>
 StressUpdate update_stress(const DruckerPrager& m, const Tensor3& sigma, const Mat<Dim>& strain_rate,
                            const Mat<Dim>& spin, double dt, const Tensor3& extra_rate = Tensor3::Zero());
 
-// How a step's stress is integrated where it yields (numerics.substep_increment, max_substeps).
+// How a step's stress is integrated where it yields (numerics.substep_increment, max_substeps; their
+// defaults are the case schema's).
 struct Substeps {
-  double increment = 2.0;  // Λ_max: the largest elastic increment 2GΔt|ė| of a sub-step over the cone's radius
-  int max = 32;            // at most this many sub-steps; 1: one explicit update per step (Bui et al. 2008)
+  double increment;  // Λ_max: the largest elastic increment 2GΔt|ė| of a sub-step over the cone's radius
+  int max;           // at most this many sub-steps; 1: one explicit update per step (Bui et al. 2008)
 };
 
 // The sub-steps a yielding step takes: ⌈Λ/Λ_max⌉ (at most `max`), Λ = 2GΔt|ė|/R, ė the deviatoric
