@@ -138,29 +138,47 @@ StressRate<Tensor3> stress_rate(const DruckerPrager& m, const Tensor3& sigma, co
   return r;
 }
 
-// The same in plane strain, ω = [[0, w], [−w, 0]].
-StressRate<PlaneStress> stress_rate(const DruckerPrager& m, const PlaneStress& s, const Mat<2>& strain_rate,
-                                    const Mat<2>& spin, const PlaneStress& extra) {
-  const double w = spin(0, 1), e_xx = strain_rate(0, 0), e_yy = strain_rate(1, 1), e_xy = strain_rate(0, 1);
+// The same in plane strain, ω = [[0, w], [−w, 0]], on what the step holds fixed (PlaneStep) and
+// with √J₂ of s given: a sub-step carries it from the one before (see advance below), so no
+// square root is taken here.
+struct PlaneStep {
+  double w, e_xx, e_yy, e_xy;
+  PlaneStress elastic;  // λ_e tr ε̇ I + 2G ε̇ + the extra rate
+  double volumetric_numerator, inv_denominator;  // 3Kα_φ tr ε̇ and 1/(9Kα_φα_ψ + G) (I&G 9)
+  double inv_sqrt3, inv_sqrt3_G;                 // 1/√3 and 1/(√3 G), for the plastic strain
+};
+PlaneStep plane_step(const DruckerPrager& m, const Mat<2>& strain_rate, const Mat<2>& spin, const PlaneStress& extra) {
+  const double e_xx = strain_rate(0, 0), e_yy = strain_rate(1, 1), e_xy = strain_rate(0, 1);
   const double volumetric = m.lambda_e * (e_xx + e_yy), two_G = 2.0 * m.G;
-  StressRate<PlaneStress> r{{2.0 * w * s.xy + volumetric + two_G * e_xx + extra.xx,    // (ωσ − σω)_xx = 2w σ_xy
-                             -2.0 * w * s.xy + volumetric + two_G * e_yy + extra.yy,   // (ωσ − σω)_yy = −2w σ_xy
-                             w * (s.yy - s.xx) + two_G * e_xy + extra.xy,              // (ωσ − σω)_xy
-                             volumetric + extra.zz},
+  return {spin(0, 1), e_xx, e_yy, e_xy,
+          {volumetric + two_G * e_xx + extra.xx, volumetric + two_G * e_yy + extra.yy, two_G * e_xy + extra.xy,
+           volumetric + extra.zz},
+          3.0 * m.K * m.alpha_phi * (e_xx + e_yy), 1.0 / (9.0 * m.K * m.alpha_phi * m.alpha_psi + m.G),
+          1.0 / std::sqrt(3.0), 1.0 / (std::sqrt(3.0) * m.G)};
+}
+double sqrt_J2(const PlaneStress& s) {
+  const double mean = s.trace() / 3.0, s_xx = s.xx - mean, s_yy = s.yy - mean, s_zz = s.zz - mean;
+  return std::sqrt(0.5 * (s_xx * s_xx + s_yy * s_yy + s_zz * s_zz) + s.xy * s.xy);
+}
+StressRate<PlaneStress> stress_rate(const DruckerPrager& m, const PlaneStep& k, const PlaneStress& s, double sqrtJ2) {
+  const double w = k.w;
+  StressRate<PlaneStress> r{{2.0 * w * s.xy + k.elastic.xx,    // (ωσ − σω)_xx = 2w σ_xy
+                             -2.0 * w * s.xy + k.elastic.yy,   // (ωσ − σω)_yy = −2w σ_xy
+                             w * (s.yy - s.xx) + k.elastic.xy,  // (ωσ − σω)_xy
+                             k.elastic.zz},
                             0.0};
   // λ̇ of I&G 9 (as plastic_multiplier_of)
   const double I1 = s.trace(), mean = I1 / 3.0;
-  const double s_xx = s.xx - mean, s_yy = s.yy - mean, s_zz = s.zz - mean;
-  const double sqrtJ2 = std::sqrt(0.5 * (s_xx * s_xx + s_yy * s_yy + s_zz * s_zz) + s.xy * s.xy);
   const double scale = m.kappa - m.alpha_phi * I1;
   if (sqrtJ2 <= 1e-12 * std::abs(scale) || scale <= 0.0) return r;
   if (sqrtJ2 + m.alpha_phi * I1 - m.kappa < -1e-9 * scale) return r;  // inside the cone: elastic
-  const double s_rate = s_xx * e_xx + s_yy * e_yy + 2.0 * s.xy * e_xy;  // s:ε̇
-  const double lambda_dot = (3.0 * m.K * m.alpha_phi * (e_xx + e_yy) + (m.G / sqrtJ2) * s_rate) /
-                            (9.0 * m.K * m.alpha_phi * m.alpha_psi + m.G);
+  const double s_xx = s.xx - mean, s_yy = s.yy - mean, s_zz = s.zz - mean;
+  const double s_rate = s_xx * k.e_xx + s_yy * k.e_yy + 2.0 * s.xy * k.e_xy;  // s:ε̇
+  const double G_sqrtJ2 = m.G / sqrtJ2;
+  const double lambda_dot = (k.volumetric_numerator + G_sqrtJ2 * s_rate) * k.inv_denominator;
   if (!(lambda_dot > 0.0)) return r;  // unloading is elastic
   r.lambda_dot = lambda_dot;
-  const double volumetric_p = lambda_dot * 3.0 * m.K * m.alpha_psi, deviatoric_p = lambda_dot * m.G / sqrtJ2;
+  const double volumetric_p = lambda_dot * 3.0 * m.K * m.alpha_psi, deviatoric_p = lambda_dot * G_sqrtJ2;
   r.rate.xx -= volumetric_p + deviatoric_p * s_xx;
   r.rate.yy -= volumetric_p + deviatoric_p * s_yy;
   r.rate.zz -= volumetric_p + deviatoric_p * s_zz;
@@ -176,15 +194,19 @@ bool cut_at_apex(double alpha_phi, double kappa, PlaneStress& s) {
   s.xx -= shift, s.yy -= shift, s.zz -= shift;
   return true;
 }
-double return_to_yield(const DruckerPrager& m, PlaneStress& s) {
+// Also gives √J₂ of the result: the cone's radius where it returned (r√J₂ of the trial), the
+// trial's own where it did not.
+double return_to_yield(const DruckerPrager& m, const PlaneStep& k, PlaneStress& s, double& sqrtJ2_after) {
   const double I1 = s.trace(), mean = I1 / 3.0;
   const double s_xx = s.xx - mean, s_yy = s.yy - mean, s_zz = s.zz - mean;
   const double sqrtJ2 = std::sqrt(0.5 * (s_xx * s_xx + s_yy * s_yy + s_zz * s_zz) + s.xy * s.xy);
   const double limit = -m.alpha_phi * I1 + m.kappa;
+  sqrtJ2_after = sqrtJ2;
   if (sqrtJ2 <= limit) return 0.0;
   const double r = limit > 0.0 ? limit / sqrtJ2 : 0.0;
   s = {r * s_xx + mean, r * s_yy + mean, r * s.xy, r * s_zz + mean};
-  return (1.0 - r) * sqrtJ2 / (std::sqrt(3.0) * m.G);
+  sqrtJ2_after = limit > 0.0 ? limit : 0.0;
+  return (1.0 - r) * sqrtJ2 * k.inv_sqrt3_G;
 }
 
 PlaneStress operator+(const PlaneStress& a, const PlaneStress& b) { return {a.xx + b.xx, a.yy + b.yy, a.xy + b.xy, a.zz + b.zz}; }
@@ -208,19 +230,38 @@ Advanced<S> advance(const DruckerPrager& m, const S& sigma, const StressRate<S>&
   return out;
 }
 
-// The whole step, or where it yields count() sub-steps, the first with the whole step's rate.
-template <class S, class RateOf, class Count>
-Advanced<S> integrate(const DruckerPrager& m, const S& sigma, RateOf&& rate_of, Count&& count, double dt) {
-  const StressRate<S> start = rate_of(sigma);
-  const Advanced<S> whole = advance(m, sigma, start, dt);
+// The plane-strain advance carries √J₂ of the stress from one sub-step to the next (the return
+// computes it anyway), so that a sub-step takes one square root where the general form takes two:
+// the sub-steps run one after another, and the square roots and divisions are most of the time
+// each one waits for.
+struct PlaneAdvanced : Advanced<PlaneStress> {
+  double sqrtJ2;  // of sigma
+};
+PlaneAdvanced advance(const DruckerPrager& m, const PlaneStep& k, const PlaneStress& sigma,
+                      const StressRate<PlaneStress>& r, double dt) {
+  PlaneAdvanced out{{sigma + dt * r.rate, r.lambda_dot > 0.0 ? r.lambda_dot * dt * k.inv_sqrt3 : 0.0, false}, 0.0};
+  const bool cut = cut_at_apex(m.alpha_phi, m.kappa, out.sigma);  // tension cracking: Δε̄_p = 0
+  const double returned = return_to_yield(m, k, out.sigma, out.sqrtJ2);
+  out.plastic_strain_increment += returned;
+  out.elastic = !(r.lambda_dot > 0.0) && !cut && !(returned > 0.0);
+  return out;
+}
+
+// The whole step from `from` (an Advanced of σ⁰ with no strain), or where it yields count()
+// sub-steps, the first with the whole step's rate; rate_of(a) and advance_by(a, rate, dt) on
+// either representation.
+template <class A, class RateOf, class AdvanceBy, class Count>
+A integrate(const A& from, RateOf&& rate_of, AdvanceBy&& advance_by, Count&& count, double dt) {
+  const auto start = rate_of(from);
+  const A whole = advance_by(from, start, dt);
   if (whole.elastic) return whole;
   const int n = count();
   if (n <= 1) return whole;
-  Advanced<S> out = advance(m, sigma, start, dt / n);
+  A out = advance_by(from, start, dt / n);
   for (int k = 1; k < n; ++k) {
-    const Advanced<S> part = advance(m, out.sigma, rate_of(out.sigma), dt / n);
-    out.sigma = part.sigma;
-    out.plastic_strain_increment += part.plastic_strain_increment;
+    const double strain = out.plastic_strain_increment;
+    out = advance_by(out, rate_of(out), dt / n);
+    out.plastic_strain_increment += strain;
   }
   out.elastic = false;
   return out;
@@ -233,15 +274,20 @@ StressUpdate integrate_on(const DruckerPrager& m, const Tensor3& sigma, const Ma
                           const Mat<Dim>& spin, double dt, const Substeps* substeps, const Tensor3& extra_rate) {
   auto count = [&] { return substeps ? substep_count<Dim>(m, sigma, strain_rate, dt, *substeps) : 1; };
   if constexpr (Dim == 2) {
-    const PlaneStress extra = plane(extra_rate);
-    const auto a = integrate(
-        m, plane(sigma), [&](const PlaneStress& s) { return stress_rate(m, s, strain_rate, spin, extra); }, count,
-        dt);
+    const PlaneStep k = plane_step(m, strain_rate, spin, plane(extra_rate));
+    const PlaneStress sigma0 = plane(sigma);
+    const PlaneAdvanced a = integrate(
+        PlaneAdvanced{{sigma0, 0.0, true}, sqrt_J2(sigma0)},
+        [&](const PlaneAdvanced& x) { return stress_rate(m, k, x.sigma, x.sqrtJ2); },
+        [&](const PlaneAdvanced& x, const StressRate<PlaneStress>& r, double h) { return advance(m, k, x.sigma, r, h); },
+        count, dt);
     return {full(a.sigma), a.plastic_strain_increment, a.elastic};
   } else {
     const auto a = integrate(
-        m, sigma, [&](const Tensor3& s) { return stress_rate<Dim>(m, s, strain_rate, spin, extra_rate); }, count,
-        dt);
+        Advanced<Tensor3>{sigma, 0.0, true},
+        [&](const Advanced<Tensor3>& x) { return stress_rate<Dim>(m, x.sigma, strain_rate, spin, extra_rate); },
+        [&](const Advanced<Tensor3>& x, const StressRate<Tensor3>& r, double h) { return advance(m, x.sigma, r, h); },
+        count, dt);
     return {a.sigma, a.plastic_strain_increment, a.elastic};
   }
 }

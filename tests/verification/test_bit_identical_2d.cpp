@@ -9,7 +9,9 @@
 // variant holds the old scheme (numerics.cfl = 0.2, max_substeps = 1), the second the defaults. Both
 // were printed again when the 2D update moved to the four plane-strain components (round-off only:
 // tests/unit/test_drucker_prager.cpp holds it to the 3D update of the same state; the 5 mm Bui
-// column's frames at C_cfl = 0.2 stay identical in every bit over their first 0.01 s).
+// column's frames at C_cfl = 0.2 stay identical in every bit over their first 0.01 s), and once more
+// when that update came to carry √J₂ from one sub-step to the next and to multiply by 1/√3 and
+// 1/(√3 G) in place of dividing (round-off only; the same unit test holds it).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -90,19 +92,19 @@ void check_variants(const std::vector<Variant>& variants, const Overrides& prefi
 // Coarse spacings keep each variant to a second or two; 600 steps pass six reorders.
 std::vector<Variant> variants_2d() {
   return {
-      {"inclined_collapse.toml", {}, 600, 0xea6d7eb169942b10ull, 0x912cf38747fcddb9ull},
+      {"inclined_collapse.toml", {}, 600, 0x232a11bf6dd1291cull, 0xcf77f6a4d93f8c3dull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "friction"},
-                                  {"numerics.diffusion", "none"}}, 600, 0x8996d4758727c2b4ull, 0x96a384c5df142ca0ull},
+                                  {"numerics.diffusion", "none"}}, 600, 0x332c9a576a9a4c70ull, 0x5cbb8221cb38c260ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "free-slip"},
                                   {"numerics.diffusion", "artificial_viscosity"}, {"numerics.kernel", "wendland_c2"}},
-       600, 0x76b09a6e268627f4ull, 0x86795ac587ed2b29ull},
+       600, 0x40d762bf0735101dull, 0xd69c901becc43633ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"numerics.density", "continuity"},
                                   {"numerics.velocity_gradient", "standard"}, {"numerics.diffusion", "mc"},
                                   {"numerics.stress_diffusion", "0.1"}, {"material.cohesion", "200"}},
-       600, 0x9b4b22439510af20ull, 0x3e2e4afbb2fb6c98ull},
-      {"column_collapse_bui2008.toml", {{"numerics.particle_spacing", "0.005"}}, 600, 0x81b29f7af652b08aull, 0x9f8c84ecce0c4260ull},
-      {"simple_shear.toml", {}, 600, 0x62c752dbcb231d90ull, 0x1a396ee219975d94ull},
-      {"validation/block_slope_35_granular.toml", {{"numerics.particle_spacing", "0.004"}}, 600, 0xd7aa38374a29ee1full, 0x69722e8707b9794bull},
+       600, 0xb3a538fd6f2584abull, 0x917684a61d88c879ull},
+      {"column_collapse_bui2008.toml", {{"numerics.particle_spacing", "0.005"}}, 600, 0x60379a60c7bef40aull, 0x378e465a0c6856c1ull},
+      {"simple_shear.toml", {}, 600, 0xdb8674d3bb6c9140ull, 0x9a0b7a4e900d758eull},
+      {"validation/block_slope_35_granular.toml", {{"numerics.particle_spacing", "0.004"}}, 600, 0xd3e9423aa029005cull, 0x25a0fdff76cd35ceull},
   };
 }
 
