@@ -22,6 +22,7 @@
 #include <omp.h>
 
 #include "case/case.hpp"
+#include "diagnostics/diagnostics.hpp"
 #include "io/vtu_writer.hpp"
 #include "solver/schedule.hpp"
 #include "solver/solver.hpp"
@@ -165,8 +166,12 @@ int run_time_to_solution(const ChildArgs& a) {
   while (!schedule.output_due(s.time())) s.step(schedule.step(s.time(), s.stable_dt()));
   const double wall = omp_get_wtime() - w0;
   const Particles<2>& p = s.particles();
-  double front = 0.0;  // the front's position: the largest x of the material
-  for (std::size_t a = 0; a < p.n_material; ++a) front = std::max(front, p.x[a].x());
+  // The front as `gransph run` measures it (diagnostics.csv: the bulk's, single particles beyond a
+  // gap of the kernel support left out), and the largest x of the material (one particle: it moves
+  // by several per cent with round-off, so it is no measure of agreement between two builds).
+  const double front = front_position(p, s.bed(), c.particle_spacing, s.kernel().support());
+  double front_max = 0.0;
+  for (std::size_t a = 0; a < p.n_material; ++a) front_max = std::max(front_max, p.x[a].x());
   json j;
   j["label"] = "time to solution";
   j["overrides"] = json::object();
@@ -180,6 +185,7 @@ int run_time_to_solution(const ChildArgs& a) {
   j["wall_seconds"] = wall;  // solver construction included
   j["particle_steps_per_second"] = static_cast<double>(p.n_material) * s.steps() / wall;
   j["front_x"] = front;
+  j["front_x_max"] = front_max;
   std::cout << j.dump() << std::endl;
   return 0;
 }
@@ -300,10 +306,11 @@ int main(int argc, char** argv) {
       if (::pclose(f) != 0) throw std::runtime_error("time-to-solution run failed: " + cmd);
       const json r = json::parse(text);
       std::printf("time to solution: %zu material particles, %d threads, t = %.3g s in %ld steps (mean dt %.3g s): "
-                  "%.1f s wall, %.3g p-steps/s, front at x = %.4f m\n",
+                  "%.1f s wall, %.3g p-steps/s, bulk front at x = %.4f m (farthest particle %.4f m)\n",
                   r["material_particles"].get<std::size_t>(), t, r["end_time"].get<double>(), r["steps"].get<long>(),
                   r["mean_dt"].get<double>(), r["wall_seconds"].get<double>(),
-                  r["particle_steps_per_second"].get<double>(), r["front_x"].get<double>());
+                  r["particle_steps_per_second"].get<double>(), r["front_x"].get<double>(),
+                  r["front_x_max"].get<double>());
       if (out == std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json")
         out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results_time_to_solution.json";
       std::ofstream(out) << r.dump(2) << "\n";
