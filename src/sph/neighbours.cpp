@@ -6,6 +6,9 @@
 #include <limits>
 #include <string>
 #include <type_traits>
+#include <utility>
+
+#include <omp.h>
 
 #include "core/error.hpp"
 
@@ -102,31 +105,58 @@ void NeighbourList<Dim>::build_candidates(const std::vector<V>& x, std::size_t n
     }
   };
 
+  // One visit per particle. Rows are listed in chunks of 256 (taken dynamically: boundary rows,
+  // at the end, are cheaper) into a buffer of the thread's own, each row sorted there; once every
+  // row's count is known the offsets are made and each chunk is copied to its place. The rows are
+  // the same for any thread count.
+  std::uint32_t occupancy = 0;  // the fullest cell: a row has at most 3^Dim times that
+  for (std::size_t cc = 0; cc + 1 < cell_start_.size(); ++cc)
+    occupancy = std::max(occupancy, cell_start_[cc + 1] - cell_start_[cc]);
+  const std::size_t row_bound = occupancy * static_cast<std::size_t>(Dim == 2 ? 9 : 27);
+  constexpr std::size_t chunk = 256;
+  const std::size_t chunks = (n + chunk - 1) / chunk;
   offset_.resize(n + 1);
   end_.resize(n);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    visit(i, [&](std::uint32_t) { ++c; });
-    end_[i] = c;
-  }
-  offset_[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) offset_[i + 1] = offset_[i] + end_[i];
-  const std::size_t total = offset_[n];
-  candidate_.resize(total);
-  j_.resize(total);
-  value_.resize(total);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t* const first = candidate_.data() + offset_[i];
-    std::uint32_t* p = first;
-    visit(i, [&](std::uint32_t jj) { *p++ = jj; });
-    // Insertion sort: the row is a handful of ascending runs (one per cell).
-    for (std::uint32_t* a = first + 1; a < p; ++a) {
-      const std::uint32_t v = *a;
-      std::uint32_t* b = a;
-      for (; b > first && *(b - 1) > v; --b) *b = *(b - 1);
-      *b = v;
+  chunk_at_.resize(chunks);
+  rows_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    std::vector<std::uint32_t>& buffer = rows_[t];
+    std::size_t used = 0;
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t c = 0; c < chunks; ++c) {
+      chunk_at_[c] = {t, used};
+      for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
+        if (buffer.size() < used + row_bound) buffer.resize(std::max(2 * buffer.size(), used + row_bound));
+        std::uint32_t* const first = buffer.data() + used;
+        std::uint32_t* p = first;
+        visit(i, [&](std::uint32_t jj) { *p++ = jj; });
+        // Insertion sort: the row is a handful of ascending runs (one per cell).
+        for (std::uint32_t* a = first + 1; a < p; ++a) {
+          const std::uint32_t v = *a;
+          std::uint32_t* b = a;
+          for (; b > first && *(b - 1) > v; --b) *b = *(b - 1);
+          *b = v;
+        }
+        end_[i] = static_cast<std::uint32_t>(p - first);
+        used += end_[i];
+      }
+    }
+#pragma omp single
+    {
+      offset_[0] = 0;
+      for (std::size_t i = 0; i < n; ++i) offset_[i + 1] = offset_[i] + end_[i];
+      const std::size_t total = offset_[n];
+      candidate_.resize(total);
+      j_.resize(total);
+      value_.resize(total);
+    }
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::uint32_t begin = offset_[c * chunk], end = offset_[std::min(n, (c + 1) * chunk)];
+      const std::uint32_t* from = rows_[chunk_at_[c].first].data() + chunk_at_[c].second;
+      std::copy(from, from + (end - begin), candidate_.data() + begin);
     }
   }
   x_build_ = x;

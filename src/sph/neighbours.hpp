@@ -18,6 +18,7 @@
 // test per pair.
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/types.hpp"
@@ -66,7 +67,8 @@ class NeighbourList {
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
 
   // Memory held per candidate pair and per particle (for the benchmark's accounting).
-  static constexpr std::size_t bytes_per_pair = 2 * sizeof(std::uint32_t) + sizeof(double);
+  // (a candidate is held twice: in the list and in a build's per-thread rows)
+  static constexpr std::size_t bytes_per_pair = 3 * sizeof(std::uint32_t) + sizeof(double);
   static constexpr std::size_t bytes_per_particle = 6 * sizeof(std::uint32_t) + sizeof(V) + sizeof(double);
 
  private:
@@ -79,6 +81,9 @@ class NeighbourList {
   std::size_t n_material_ = 0, pairs_ = 0;
   // candidates (CSR) and the in-support list, stored in the candidates' slots
   std::vector<std::uint32_t> offset_, candidate_, end_, wall_begin_, j_;
+  // At a build: each thread's rows, and where each chunk of rows lies (thread, offset in its rows)
+  std::vector<std::vector<std::uint32_t>> rows_;
+  std::vector<std::pair<std::size_t, std::size_t>> chunk_at_;
   std::vector<double> value_;     // F, or W for boundary particles after `update`
   std::vector<double> mass_sum_;  // Σ_b m_b W_ab per material particle
   std::vector<V> x_build_;  // positions at the last build
