@@ -6,9 +6,7 @@
 #include <limits>
 #include <string>
 #include <type_traits>
-#include <utility>
 
-#include <omp.h>
 
 #include "core/error.hpp"
 
@@ -78,7 +76,7 @@ void NeighbourList<Dim>::build_candidates(const std::vector<V>& x, std::size_t n
   sort_cells(x, radius);
   const double r2max = radius * radius;
 
-  // Each particle visits its 3^Dim cells: count, then fill, then order by index.
+  // A particle's candidates: the particles of its 3^Dim cells within the radius.
   auto visit = [&](std::size_t i, auto&& on_pair) {
     std::array<std::size_t, Dim> c{}, first{}, last{};
     for (std::size_t k = 0, rest = cell_of_[i]; k < Dim; ++k) {
@@ -105,60 +103,57 @@ void NeighbourList<Dim>::build_candidates(const std::vector<V>& x, std::size_t n
     }
   };
 
-  // One visit per particle. Rows are listed in chunks of 256 (taken dynamically: boundary rows,
-  // at the end, are cheaper) into a buffer of the thread's own, each row sorted there; once every
-  // row's count is known the offsets are made and each chunk is copied to its place. The rows are
-  // the same for any thread count.
+  // One visit per particle. Rows are listed in chunks of rows (taken dynamically: boundary rows,
+  // at the end, are cheaper), each chunk's rows one after another in a buffer of its own, each row
+  // sorted there, and they stay there (row_candidates below). The buffers are kept from build to
+  // build: a chunk holds much the same particles each time (they are reordered by cell).
   std::uint32_t occupancy = 0;  // the fullest cell: a row has at most 3^Dim times that
   for (std::size_t cc = 0; cc + 1 < cell_start_.size(); ++cc)
     occupancy = std::max(occupancy, cell_start_[cc + 1] - cell_start_[cc]);
   const std::size_t row_bound = occupancy * static_cast<std::size_t>(Dim == 2 ? 9 : 27);
-  constexpr std::size_t chunk = 256;
   const std::size_t chunks = (n + chunk - 1) / chunk;
   offset_.resize(n + 1);
   end_.resize(n);
-  chunk_at_.resize(chunks);
-  rows_.resize(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel
-  {
-    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    std::vector<std::uint32_t>& buffer = rows_[t];
+  rows_.resize(chunks);
+  std::size_t total = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(+ : total)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    std::vector<std::uint32_t>& buffer = rows_[c];
+    const std::size_t last_row = std::min(n, (c + 1) * chunk);
+    if (buffer.empty()) {
+      // The first build (of this chunk): its candidates counted first, so that the buffer is made
+      // once, to size, rather than grown.
+      std::size_t count = 0;
+      for (std::size_t i = c * chunk; i < last_row; ++i) visit(i, [&](std::uint32_t) { ++count; });
+      buffer.reserve(count + count / 8 + row_bound);
+    }
     std::size_t used = 0;
-#pragma omp for schedule(dynamic, 1)
-    for (std::size_t c = 0; c < chunks; ++c) {
-      chunk_at_[c] = {t, used};
-      for (std::size_t i = c * chunk; i < std::min(n, (c + 1) * chunk); ++i) {
-        if (buffer.size() < used + row_bound) buffer.resize(std::max(2 * buffer.size(), used + row_bound));
-        std::uint32_t* const first = buffer.data() + used;
-        std::uint32_t* p = first;
-        visit(i, [&](std::uint32_t jj) { *p++ = jj; });
-        // Insertion sort: the row is a handful of ascending runs (one per cell).
-        for (std::uint32_t* a = first + 1; a < p; ++a) {
-          const std::uint32_t v = *a;
-          std::uint32_t* b = a;
-          for (; b > first && *(b - 1) > v; --b) *b = *(b - 1);
-          *b = v;
-        }
-        end_[i] = static_cast<std::uint32_t>(p - first);
-        used += end_[i];
+    for (std::size_t i = c * chunk; i < last_row; ++i) {
+      if (buffer.size() < used + row_bound) {
+        buffer.reserve(used + row_bound + buffer.size() / 4);  // (a quarter more: not std::vector's double)
+        buffer.resize(used + row_bound);
       }
+      std::uint32_t* const first = buffer.data() + used;
+      std::uint32_t* p = first;
+      visit(i, [&](std::uint32_t jj) { *p++ = jj; });
+      // Insertion sort: the row is a handful of ascending runs (one per cell).
+      for (std::uint32_t* a = first + 1; a < p; ++a) {
+        const std::uint32_t v = *a;
+        std::uint32_t* b = a;
+        for (; b > first && *(b - 1) > v; --b) *b = *(b - 1);
+        *b = v;
+      }
+      end_[i] = static_cast<std::uint32_t>(p - first);
+      used += end_[i];
     }
-#pragma omp single
-    {
-      offset_[0] = 0;
-      for (std::size_t i = 0; i < n; ++i) offset_[i + 1] = offset_[i] + end_[i];
-      const std::size_t total = offset_[n];
-      candidate_.resize(total);
-      j_.resize(total);
-      value_.resize(total);
-    }
-#pragma omp for schedule(static)
-    for (std::size_t c = 0; c < chunks; ++c) {
-      const std::uint32_t begin = offset_[c * chunk], end = offset_[std::min(n, (c + 1) * chunk)];
-      const std::uint32_t* from = rows_[chunk_at_[c].first].data() + chunk_at_[c].second;
-      std::copy(from, from + (end - begin), candidate_.data() + begin);
-    }
+    total += used;
   }
+  // The in-support list's slots: a row's in the order of the rows.
+  offset_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) offset_[i + 1] = offset_[i] + end_[i];
+  candidates_ = total;
+  j_.resize(total);
+  value_.resize(total);
   x_build_ = x;
   n_material_ = n_material;
   ++builds_;
@@ -175,7 +170,6 @@ void NeighbourList<Dim>::refresh(const std::vector<V>& x, const Kernel& kernel, 
   std::size_t pairs = 0;
   // Raw pointers: the stores to j and value would otherwise make the compiler reload the vectors'
   // data (they might alias) on every candidate.
-  const std::uint32_t* const candidate = candidate_.data();
   std::uint32_t* const j = j_.data();
   double* const value_of_pair = value_.data();
   const V* const xp = x.data();
@@ -184,8 +178,9 @@ void NeighbourList<Dim>::refresh(const std::vector<V>& x, const Kernel& kernel, 
   auto filter = [&, r2max, n_material](std::size_t i, auto&& value) {
     const V xi = xp[i];
     const std::uint32_t first = offset_[i], last = offset_[i + 1];
+    const std::uint32_t* const candidate = row_candidates(i);
     std::uint32_t p = first, material = 0;
-    for (std::uint32_t k = first; k < last; ++k) {
+    for (std::uint32_t k = 0; k < last - first; ++k) {
       const std::uint32_t jj = candidate[k];
       const double r2 = (xi - xp[jj]).squaredNorm();
       if (r2 < r2max) {

@@ -18,7 +18,6 @@
 // test per pair.
 #include <array>
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 #include "core/types.hpp"
@@ -59,7 +58,7 @@ class NeighbourList {
   // Σ_b m_b W_ab of material particle i from the last `update` given the masses
   double mass_sum(std::size_t i) const { return mass_sum_[i]; }
   std::size_t pairs() const { return pairs_; }       // in-support pairs
-  std::size_t candidates() const { return candidate_.size(); }
+  std::size_t candidates() const { return candidates_; }
   long builds() const { return builds_; }
 
   // The particles sorted by cell (stable: ascending index within a cell) from the last build or
@@ -67,8 +66,7 @@ class NeighbourList {
   const std::vector<std::uint32_t>& cell_order() const { return sorted_; }
 
   // Memory held per candidate pair and per particle (for the benchmark's accounting).
-  // (a candidate is held twice: in the list and in a build's per-thread rows)
-  static constexpr std::size_t bytes_per_pair = 3 * sizeof(std::uint32_t) + sizeof(double);
+  static constexpr std::size_t bytes_per_pair = 2 * sizeof(std::uint32_t) + sizeof(double);
   static constexpr std::size_t bytes_per_particle = 6 * sizeof(std::uint32_t) + sizeof(V) + sizeof(double);
 
  private:
@@ -79,11 +77,17 @@ class NeighbourList {
   double skin_ = 0.0;
   long builds_ = 0;
   std::size_t n_material_ = 0, pairs_ = 0;
-  // candidates (CSR) and the in-support list, stored in the candidates' slots
-  std::vector<std::uint32_t> offset_, candidate_, end_, wall_begin_, j_;
-  // At a build: each thread's rows, and where each chunk of rows lies (thread, offset in its rows)
+  // The candidates: rows in chunks of `chunk` rows, each chunk's rows one after another in a
+  // buffer of its own.
+  static constexpr std::size_t chunk = 256;
   std::vector<std::vector<std::uint32_t>> rows_;
-  std::vector<std::pair<std::size_t, std::size_t>> chunk_at_;
+  std::size_t candidates_ = 0;
+  const std::uint32_t* row_candidates(std::size_t i) const {
+    const std::size_t c = i / chunk;
+    return rows_[c].data() + (offset_[i] - offset_[c * chunk]);
+  }
+  // The in-support list (CSR over the candidates' slots: row i's at [offset_[i], end_[i]))
+  std::vector<std::uint32_t> offset_, end_, wall_begin_, j_;
   std::vector<double> value_;     // F, or W for boundary particles after `update`
   std::vector<double> mass_sum_;  // Σ_b m_b W_ab per material particle
   std::vector<V> x_build_;  // positions at the last build
