@@ -7,7 +7,6 @@
 #include <string>
 #include <type_traits>
 
-
 #include "core/error.hpp"
 
 namespace gransph {
