@@ -24,6 +24,7 @@
 #include "case/case.hpp"
 #include "diagnostics/diagnostics.hpp"
 #include "io/vtu_writer.hpp"
+#include "primitives.hpp"
 #include "solver/schedule.hpp"
 #include "solver/solver.hpp"
 
@@ -232,7 +233,7 @@ json run_one(const std::string& exe, const std::string& case_file, const Size& s
 void usage() {
   std::puts(
       "gransph_bench [--quick] [--case FILE] [--out FILE] [--sizes S1,S2,...] [--steps N1,N2,...]\n"
-      "              [--threads T1,T2,...] [--no-flowing] [--3d] [--time-to-solution]\n"
+      "              [--threads T1,T2,...] [--no-flowing] [--3d] [--time-to-solution] [--primitives]\n"
       "  Column collapse (Bui et al. 2008) at particle spacings 0.002, 0.001, 0.0005, 0.00025 m\n"
       "  (about 5k, 20k, 80k, 320k material particles) with 1 and 2 threads, plus the 5k case timed\n"
       "  from a flowing state (t = 0.1 s). Writes a table to stdout and JSON to --out\n"
@@ -241,7 +242,9 @@ void usage() {
       "  particles (depth 0.02 m and 0.08 m at 2 mm, 0.05 m at 1 mm).\n"
       "  --time-to-solution: instead, SPHinXsys's 2D column collapse case (rho 2040, E 5.84 MPa, nu 0.3,\n"
       "  phi 21.9 deg, dx 2 mm, 5k particles) to t = 0.8 s with 2 threads (--threads), no output: steps,\n"
-      "  mean time step and wall seconds (a few minutes).");
+      "  mean time step and wall seconds (a few minutes).\n"
+      "  --primitives: instead, the cost per element of what the pair loops are made of (a gather over\n"
+      "  the neighbour list, sqrt, division, the neighbour refresh) on one thread (--threads), seconds.");
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -259,7 +262,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> args(argv + 1, argv + argc);
     ChildArgs child;
     child.case_file = std::string(GRANSPH_SOURCE_DIR) + "/cases/column_collapse_bui2008.toml";
-    bool is_child = false, quick = false, flowing = true, three_d = false;
+    bool is_child = false, quick = false, flowing = true, three_d = false, primitives = false;
     std::string out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json";
     std::vector<std::string> sizes_arg, steps_arg, threads_arg;
     for (std::size_t k = 0; k < args.size(); ++k) {
@@ -273,6 +276,7 @@ int main(int argc, char** argv) {
       else if (a == "--no-flowing") flowing = false;
       else if (a == "--3d") three_d = true;
       else if (a == "--time-to-solution") child.time_to_solution = true;
+      else if (a == "--primitives") primitives = true;
       else if (a == "--dimension") child.dimension = std::stoi(next());
       else if (a == "--depth") child.depth = std::stod(next());
       else if (a == "--case") child.case_file = next();
@@ -291,6 +295,11 @@ int main(int argc, char** argv) {
       } else {
         throw std::runtime_error("unknown argument " + a + " (see --help)");
       }
+    }
+    if (primitives) {
+      if (out == std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json")
+        out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results_primitives.json";
+      return run_primitives(out, threads_arg.empty() ? 1 : std::stoi(threads_arg.front()));
     }
     if (is_child && child.time_to_solution) return run_time_to_solution(child);
     if (is_child) return child.dimension == 3 ? run_child<3>(child) : run_child<2>(child);

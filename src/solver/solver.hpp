@@ -101,6 +101,7 @@ class Solver {
   const PhaseTimes& timers() const { return timers_; }
   std::size_t neighbour_pairs() const { return nbr_.pairs(); }
   double last_dt() const { return last_dt_; }
+  static constexpr double neighbour_skin_ratio = 0.1;  // the neighbour list's skin / kernel support
 
   // Checkpoint/restart (solver_state.cpp): the integrator state, and continuing from a saved
   // state and particles (which must come from a Solver of the same case; checked for shape).
@@ -112,7 +113,6 @@ class Solver {
   void build_neighbours();
   // The neighbour list for the current positions (Verlet skin: rebuilt only when needed).
   void update_neighbours();
-  static constexpr double neighbour_skin_ratio = 0.1;  // skin / kernel support
   void prescribe_shear_velocity();
   // The pair sums of stress_update() and accelerations(), templated on the options they branch on.
   template <bool Summation, bool Corrected, bool StressDiffusion>
