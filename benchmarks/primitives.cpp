@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,7 @@ double best_ns(int trials, double per, F&& f) {
 }  // namespace
 
 int run_primitives(const std::string& out, int threads) {
+  if (threads < 1) throw std::runtime_error(fmt::format("--threads {}: a count of at least 1 is needed", threads));
   omp_set_num_threads(threads);
   const int nx = 200, ny = 100, trials = 5, reps = 50;
   const double dx = 0.001;
