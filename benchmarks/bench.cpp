@@ -263,7 +263,13 @@ int main(int argc, char** argv) {
     ChildArgs child;
     child.case_file = std::string(GRANSPH_SOURCE_DIR) + "/cases/column_collapse_bui2008.toml";
     bool is_child = false, quick = false, flowing = true, three_d = false, primitives = false;
-    std::string out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json";
+    const std::string results_dir = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/";
+    std::string out = results_dir + "results.json";
+    bool out_given = false;
+    // Each mode's own file in the source tree, unless --out names one.
+    auto default_out = [&](const char* name) {
+      if (!out_given) out = results_dir + name;
+    };
     std::vector<std::string> sizes_arg, steps_arg, threads_arg;
     for (std::size_t k = 0; k < args.size(); ++k) {
       const std::string& a = args[k];
@@ -280,7 +286,7 @@ int main(int argc, char** argv) {
       else if (a == "--dimension") child.dimension = std::stoi(next());
       else if (a == "--depth") child.depth = std::stod(next());
       else if (a == "--case") child.case_file = next();
-      else if (a == "--out") out = next();
+      else if (a == "--out") out = next(), out_given = true;
       else if (a == "--spacing") child.spacing = std::stod(next());
       else if (a == "--steps" && is_child) child.steps = std::stol(next());
       else if (a == "--steps") steps_arg = split(next());
@@ -297,8 +303,7 @@ int main(int argc, char** argv) {
       }
     }
     if (primitives) {
-      if (out == std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json")
-        out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results_primitives.json";
+      default_out("results_primitives.json");
       return run_primitives(out, threads_arg.empty() ? 1 : std::stoi(threads_arg.front()));
     }
     if (is_child && child.time_to_solution) return run_time_to_solution(child);
@@ -320,8 +325,7 @@ int main(int argc, char** argv) {
                   r["mean_dt"].get<double>(), r["wall_seconds"].get<double>(),
                   r["particle_steps_per_second"].get<double>(), r["front_x"].get<double>(),
                   r["front_x_max"].get<double>());
-      if (out == std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json")
-        out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results_time_to_solution.json";
+      default_out("results_time_to_solution.json");
       std::ofstream(out) << r.dump(2) << "\n";
       std::printf("wrote %s\n", out.c_str());
       return finite_tree(r) ? 0 : 1;
@@ -338,8 +342,7 @@ int main(int argc, char** argv) {
                {0.00025, 60, 0.0, "320k"}};
     }
     if (three_d) {
-      if (out == std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results.json")
-        out = std::string(GRANSPH_SOURCE_DIR) + "/benchmarks/results_3d.json";
+      default_out("results_3d.json");
       sizes = {{0.002, 40, 0.0, "3D 50k", 3, 0.02}, {0.002, 20, 0.0, "3D 200k", 3, 0.08},
                {0.001, 5, 0.0, "3D 1M", 3, 0.05}};
       flowing = false;

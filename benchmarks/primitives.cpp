@@ -13,6 +13,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Core>
@@ -117,30 +118,27 @@ int run_primitives(const std::string& out, int threads) {
   const double per_row = static_cast<double>(list.pairs()) / static_cast<double>(n);
   std::printf("primitives on %d thread(s), best of %d; ns per element (per pair over the list of a 20k lattice, "
               "%.1f pairs a row)\n", threads, trials, per_row);
-  std::printf("  gather x_b over the list (F (x_a - x_b).x)   %6.2f\n", gather);
-  std::printf("  the same with sqrt(r^2)                      %6.2f\n", gather_sqrt);
-  std::printf("  neighbour refresh (update, no rebuild)       %6.2f  (%.1f ns a row)\n", refresh, refresh * per_row);
-  std::printf("  sqrt, scalar                                 %6.2f\n", sqrt_scalar);
-  std::printf("  sqrt, two-wide packed                        %6.2f\n", sqrt_packed);
-  std::printf("  division, two-wide                           %6.2f\n", division);
-  std::printf("  multiply and add, two-wide                   %6.2f\n", multiply_add);
-  const nlohmann::json j = {{"benchmark", "gransph_bench --primitives"},
-                            {"threads", threads},
-                            {"trials", trials},
-                            {"pairs_per_row", per_row},
-                            {"ns_per_element",
-                             {{"gather", gather},
-                              {"gather_sqrt", gather_sqrt},
-                              {"refresh", refresh},
-                              {"sqrt_scalar", sqrt_scalar},
-                              {"sqrt_packed", sqrt_packed},
-                              {"division", division},
-                              {"multiply_add", multiply_add}}},
-                            {"sink", sink}};
+  // One list for the table and the JSON: key, label, ns per element.
+  const std::vector<std::tuple<const char*, const char*, double>> figures = {
+      {"gather", "gather x_b over the list (F (x_a - x_b).x)", gather},
+      {"gather_sqrt", "the same with sqrt(r^2)", gather_sqrt},
+      {"refresh", "neighbour refresh (update, no rebuild)", refresh},
+      {"sqrt_scalar", "sqrt, scalar", sqrt_scalar},
+      {"sqrt_packed", "sqrt, two-wide packed", sqrt_packed},
+      {"division", "division, two-wide", division},
+      {"multiply_add", "multiply and add, two-wide", multiply_add}};
+  nlohmann::json j = {{"benchmark", "gransph_bench --primitives"}, {"threads", threads}, {"trials", trials},
+                      {"pairs_per_row", per_row}, {"sink", sink}};
+  bool ok = std::isfinite(sink);
+  for (const auto& [key, label, ns] : figures) {
+    std::printf("  %-44s %6.2f", label, ns);
+    if (std::string(key) == "refresh") std::printf("  (%.1f ns a row)", ns * per_row);
+    std::printf("\n");
+    j["ns_per_element"][key] = ns;
+    ok = ok && ns > 0.0 && std::isfinite(ns);
+  }
   std::ofstream(out) << j.dump(2) << "\n";
   std::printf("wrote %s\n", out.c_str());
-  bool ok = std::isfinite(sink);
-  for (const auto& [name, value] : j["ns_per_element"].items()) ok = ok && value.get<double>() > 0.0;
   return ok ? 0 : 1;
 }
 
