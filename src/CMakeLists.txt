@@ -4,6 +4,7 @@ add_library(gransph_solver STATIC
   bed/bed.cpp
   sph/neighbours.cpp
   material/drucker_prager.cpp
+  material/material.cpp
   material/diffusion.cpp
   particles/particles.cpp
   case/case.cpp

@@ -15,7 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
-#include "material/drucker_prager.hpp"
+#include "material/material.hpp"
 #include "reference/slip.hpp"
 
 namespace gransph {
@@ -72,7 +72,10 @@ const std::vector<Spec>& schema() {
        "the diffuse yielding before the band forms (0.02–0.05), the lower end of the band (0.05 to > 1) on the shipped "
        "columns (cases/README.md, Slip surfaces)"},
       // [material]
-      {"material", "density", &Case::density, Required{}, "kg/m^3", 1.0, 1e5, false, false, {}, "initial density ρ₀"},
+      {"material", "model", &Case::material_model, "drucker_prager", "", -inf, inf, false, false, Material::names(),
+       "the constitutive model: drucker_prager (Ikari & Gotoh 2016, elastic–perfectly plastic; docs/method.md §1)"},
+      {"material", "density", &Case::density, Required{}, "kg/m^3", 1.0, 1e5, false, false, {},
+       "initial density ρ₀ (with the state pressure the reference: the column starts at ρ_c (1 + p₀/K))"},
       {"material", "youngs_modulus", &Case::youngs_modulus, Required{}, "Pa", 0.0, 1e12, true, false, {}, "Young's modulus E"},
       {"material", "poisson_ratio", &Case::poisson_ratio, Required{}, "", 0.0, 0.5, false, true, {}, "Poisson's ratio ν"},
       {"material", "friction_angle", &Case::friction_angle, Required{}, "deg", 0.0, 60.0, true, false, {},
@@ -80,6 +83,15 @@ const std::vector<Spec>& schema() {
       {"material", "dilatancy_angle", &Case::dilatancy_angle, 0.0, "deg", 0.0, 60.0, false, false, {},
        "dilatancy angle ψ (≤ φ; 0: no volume change in plastic flow)"},
       {"material", "cohesion", &Case::cohesion, 0.0, "Pa", 0.0, 1e9, false, false, {}, "cohesion c"},
+      {"material", "pressure", &Case::pressure, "rate", "", -inf, inf, false, false, {"rate", "state"},
+       "rate: the pressure of Hooke's rate form with the tension cut-off (I&G 3, Bui et al. 2008); state: "
+       "p = K max(0, ρ/ρ_c − 1) from the carried density, σ = 0 below ρ_c (docs/method.md §6.1)"},
+      {"material", "critical_density", &Case::critical_density, Computed{"material.density"}, "kg/m^3", 1.0, 1e5,
+       false, false, {}, "ρ_c of the state pressure: the density below which the material is a grain gas (σ = 0)"},
+      {"material", "dp_fit", &Case::dp_fit, "plane_strain", "", -inf, inf, false, false,
+       {"plane_strain", "simple_shear"},
+       "Drucker–Prager's cone from φ and c: plane_strain α_φ = tan φ/√(9 + 12 tan²φ), κ = 3c/√(9 + 12 tan²φ) (Bui et "
+       "al. 2008; flows at τ/p = 3α_φ ≈ sin φ); simple_shear α_φ = tan φ/3, κ = c (flows at τ = c + p tan φ)"},
       // [column]
       {"column", "width", &Case::width, Computed{"required, but 2 × column.radius for a cylinder"}, "m", 0.0, 1e3, true, false, {},
        "column (or shear block) extent along the bed"},
@@ -135,8 +147,9 @@ const std::vector<Spec>& schema() {
        {"corrected", "standard"},
        "standard: Σ V_b (u_b − u_a) ⊗ ∇W (Bui et al. 2008); corrected: times A⁻¹, A = Σ V_b x_ba ⊗ ∇W, "
        "exact for linear fields (falls back to standard where det A < 0.25, near-isolated particles)"},
-      {"numerics", "density", &Case::density_update, "summation", "", -inf, inf, false, false,
-       {"summation", "continuity"},
+      {"numerics", "density", &Case::density_update,
+       Computed{"\"summation\" with material.pressure = \"rate\", \"continuity\" with \"state\""}, "", -inf, inf,
+       false, false, {"summation", "continuity"},
        "continuity: Dρ/Dt = Σ m_b u_ab·∇W (I&G 1); summation: Σ m_b W_ab with the free-surface form "
        "ρ_Σ + max(0, ρ_prev − ρ_Σ) ρ₀/ρ_prev (no drift of density against particle spacing)"},
       {"numerics", "diffusion", &Case::diffusion, "dp", "", -inf, inf, false, false,
@@ -162,7 +175,9 @@ const std::vector<Spec>& schema() {
        "Monaghan α (diffusion = artificial_viscosity)"},
       {"numerics", "av_beta", &Case::av_beta, 0.0, "", 0.0, 10.0, false, false, {},
        "Monaghan β (diffusion = artificial_viscosity)"},
-      {"numerics", "contact_threshold", &Case::contact_threshold, 0.02, "", 0.0, 1.0, false, false, {},
+      {"numerics", "contact_threshold", &Case::contact_threshold,
+       Computed{"0.02 with material.pressure = \"rate\", 0 with \"state\" (its own pressure keeps particles apart)"},
+       "", 0.0, 1.0, false, false, {},
        "a compressive contact pressure K (ρ/ρ₀ − 1 − threshold) acts where the (summation) density exceeds "
        "ρ₀ by more than this, so stress-free particles cannot clump (0: off; not in I&G, a regularisation)"},
       {"numerics", "stress_diffusion", &Case::stress_diffusion, 0.0, "", 0.0, 10.0, false, false, {},
@@ -539,14 +554,16 @@ class Loader {
       // The Drucker–Prager coefficient (I&G 15) at the column's base, p = ρ g_n H, strained at
       // |ε̇| = 2√(g/H) — the collapse's own time scale √(H/g); independent of Δx so that a
       // resolution study refines the discretisation, not the physics. (Simple shear: τ_y/γ̇.)
-      const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle,
-                                                    c.dilatancy_angle, c.cohesion);
+      // The yield stress of the model (I&G 15: κ + α_φ p_I, p_I = −I₁), at I₁ = −3p₀ (simple shear) or
+      // at I₁ = −p_base, the vertical stress alone (a diagonal σ, so that its trace is p_base exactly).
+      const Material m = Material::from_case(c);
       if (c.setup == "simple_shear") {
-        c.eta_max = (m.kappa + 3.0 * m.alpha_phi * c.shear_pressure) / c.shear_rate;
+        c.eta_max = m.yield_stress(-c.shear_pressure * Tensor3::Identity()) / c.shear_rate;
       } else {
         const double g = std::max(c.gravity, 1e-3);
         const double p_base = c.density * g * std::cos(inclination_under_column(c) * M_PI / 180.0) * c.height;
-        c.eta_max = (m.kappa + m.alpha_phi * p_base) / (2.0 * 2.0 * std::sqrt(g / c.height));
+        const Tensor3 base = Eigen::Vector3d(-p_base, 0.0, 0.0).asDiagonal();
+        c.eta_max = m.yield_stress(base) / (2.0 * 2.0 * std::sqrt(g / c.height));
       }
     } else if (key == "column.depth") {
       if (c.dimension == 3 && c.shape == "box")
@@ -559,6 +576,12 @@ class Loader {
       c.bed_width = c.dimension == 3 ? (c.shape == "cylinder" ? c.length : c.depth) : 0.0;
     } else if (key == "bed.side_walls") {
       c.side_walls = c.dimension == 3 && c.shape == "box";
+    } else if (key == "material.critical_density") {
+      c.critical_density = c.density;
+    } else if (key == "numerics.density") {
+      c.density_update = c.pressure == "state" ? "continuity" : "summation";
+    } else if (key == "numerics.contact_threshold") {
+      c.contact_threshold = c.pressure == "state" ? 0.0 : 0.02;
     } else if (key == "numerics.eta_min") {
       // eta_max is computed before eta_min when both are defaults (schema order)
       c.eta_min = 1e-3 * c.eta_max;
@@ -642,19 +665,25 @@ class Loader {
                                                        c.stress_diffusion, c.cfl, 0.1 / c.cfl));
     if (c.eta_min > c.eta_max)
       fail("numerics", "eta_min", fmt::format("{} Pa s exceeds eta_max = {} Pa s; allowed: 0 <= eta_min <= eta_max", c.eta_min, c.eta_max));
-    // The initial stress must lie inside the Drucker–Prager cone (c = 0: K₀ between the active and
-    // passive bounds of the cone), otherwise the first step would silently return-map it.
-    const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle,
-                                                  c.dilatancy_angle, c.cohesion);
+    if (!(c.critical_density >= 0.5 * c.density && c.critical_density <= 2.0 * c.density))
+      fail("material", "critical_density", fmt::format("{} kg/m^3 is far from material.density = {} kg/m^3 (the "
+                                                       "reference the step and the checks use); allowed: 0.5 to 2 "
+                                                       "times it", c.critical_density, c.density));
+    // The model's own checks (errors name its keys), once.
+    const Material m = Material::from_case(c);
+    // The initial stress must lie inside the yield surface (c = 0: K₀ between the active and
+    // passive bounds), otherwise the first step would silently return-map it.
     const double k0 = c.setup == "collapse" ? c.k0 : c.shear_k0;
     const double pv = c.setup == "collapse" ? c.density * c.gravity * c.height : c.shear_pressure;
     Tensor3 s0 = Tensor3::Zero();
     s0(0, 0) = s0(2, 2) = -k0 * pv;
     s0(1, 1) = -pv;
-    if (pv > 0 && yield_function(m, s0) > 1e-9 * pv)
+    Tensor3 dev = s0;
+    dev.diagonal().array() -= s0.trace() / 3.0;
+    if (pv > 0 && std::sqrt(0.5 * dev.squaredNorm()) - m.yield_stress(s0) > 1e-9 * pv)
       fail(c.setup == "collapse" ? "column" : "shear", "k0",
-           fmt::format("{} puts the initial stress outside the Drucker–Prager cone for friction_angle = {} deg; "
-                       "allowed: a K₀ closer to 1", k0, c.friction_angle));
+           fmt::format("{} puts the initial stress outside the yield surface of {} for friction_angle = {} deg; "
+                       "allowed: a K₀ closer to 1", k0, m.name(), c.friction_angle));
   }
 
   // A profile the dummy layers can follow at this spacing, with the column on one straight segment.

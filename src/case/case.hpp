@@ -31,7 +31,11 @@ struct Case {
   bool slip_surfaces;     // extract the slip surfaces after the run (2D)
   double slip_threshold;  // their plastic-strain iso-value
   // [material]
+  std::string material_model;  // material.model: a name of Material::names()
   double density, youngs_modulus, poisson_ratio, friction_angle, dilatancy_angle, cohesion;
+  std::string pressure;     // "rate" (I&G 3 with the tension cut-off) | "state" (from ρ, docs/method.md §6.1)
+  double critical_density;  // ρ_c of the state pressure
+  std::string dp_fit;       // Drucker–Prager's α_φ: "plane_strain" (Bui) | "simple_shear" (tan φ/3)
   // [column]
   double width, height, k0;
   std::string shape;     // "box" | "cylinder" (3D)

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "material/drucker_prager.hpp"
 
 namespace gransph {
 
@@ -58,12 +57,10 @@ BulkExtent bulk_of(std::vector<BulkRun> runs, double gap) {
   return {best->begin, best->end};
 }
 
-StressFreeTest stress_free_test(const DruckerPrager& m, double flowing_speed) {
-  return {m.kappa / m.alpha_phi, 1e-9 * m.K, flowing_speed};
-}
+StressFreeTest stress_free_test(const Material& m, double flowing_speed) { return {m, flowing_speed}; }
 
-bool is_stress_free(const StressFreeTest& t, const Tensor3& sigma) {
-  return sigma.trace() >= t.apex_I1 - t.tolerance;
+bool is_stress_free(const StressFreeTest& t, const Tensor3& sigma, double rho) {
+  return t.material && t.material->is_stress_free(sigma, rho);
 }
 
 template <int Dim>
@@ -79,7 +76,7 @@ FramePartial frame_partial(const Particles<Dim>& p, const Bed& bed, const BulkEx
   double hmax = 0.0;
   for (std::size_t a = 0; a < p.n_material; ++a) {
     const double v2 = p.u[a].squaredNorm();
-    if (v2 > flowing2) ++f.flowing, f.flowing_stress_free += is_stress_free(stress_free, p.sigma[a]) ? 1 : 0;
+    if (v2 > flowing2) ++f.flowing, f.flowing_stress_free += is_stress_free(stress_free, p.sigma[a], p.rho[a]) ? 1 : 0;
     f.kinetic_energy += static_cast<FixedPointSum>(std::nearbyint(std::ldexp(0.5 * p.mass[a] * v2, fixed_point_scale)));
     f.max_speed2 = std::max(f.max_speed2, v2);
     const double xf = front_coordinate<Dim>(bed, p.x[a], g);

@@ -3,10 +3,11 @@
 // along the bed from the back wall (arc length), runout, heights normal to the bed, deposit
 // profile; and the block averages of the simple-shear test.
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "bed/bed.hpp"
-#include "material/drucker_prager.hpp"
+#include "material/material.hpp"
 #include "particles/particles.hpp"
 #include "sph/kernel.hpp"
 
@@ -28,19 +29,19 @@ struct FrameDiagnostics {
   double horizontal_travel = 0, travel_angle = NAN;
 };
 
-// Which particles count as flowing, and which of them as stress-free: the tension cut-off
-// (tension_crack in material/drucker_prager.cpp) moves a particle to the apex of the cone,
-// I₁ = κ/α_φ (0 without cohesion), and the return to the cone then removes its shear too, so it
-// carries no stress the cone allows (for c > 0 only the apex tension). Such particles lie at the
-// apex to round-off (|ΔI₁| < 1e-12 Pa in the default case), every loaded one at least 0.1 Pa
-// below it; the tolerance, 1e-9 K (an elastic volumetric strain of 3·10⁻¹⁰), lies in that gap
-// for any stiffness.
+// Which particles count as flowing, and which of them carry no stress: the material answers
+// (Material::is_stress_free). With the rate pressure the tension cut-off (material/drucker_prager.cpp)
+// moves a particle to the apex of the cone, I₁ = κ/α_φ (0 without cohesion), and the return to the
+// cone then removes its shear too. Such particles lie at the apex to round-off (|ΔI₁| < 1e-12 Pa in
+// the default case), every loaded one at least 0.1 Pa below it; the tolerance, 1e-9 K (an elastic
+// volumetric strain of 3·10⁻¹⁰), lies in that gap for any stiffness. With the state pressure a
+// particle below ρ_c is disconnected (σ = 0).
 struct StressFreeTest {
-  double apex_I1 = 0, tolerance = 0;  // [Pa]: stress-free when I₁ ≥ apex_I1 − tolerance
-  double flowing_speed = 0;           // [m/s]: flowing when |u| > this
+  std::optional<Material> material;  // none: no particle counts as stress-free
+  double flowing_speed = 0;          // [m/s]: flowing when |u| > this
 };
-StressFreeTest stress_free_test(const DruckerPrager& m, double flowing_speed);
-bool is_stress_free(const StressFreeTest& t, const Tensor3& sigma);
+StressFreeTest stress_free_test(const Material& m, double flowing_speed);
+bool is_stress_free(const StressFreeTest& t, const Tensor3& sigma, double rho);
 
 // Where the front is measured from: along the bed from the back wall (arc length s), or, for a
 // cylindrical column in 3D, radially from its axis (s = x_axis, z = z_axis), over the whole bed.

@@ -30,7 +30,7 @@ FrontGeometry front_geometry_of(const Case& c, int dim) {
 
 template <int Dim>
 FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Particles<Dim>& initial, const Kernel& W,
-                              const DruckerPrager& material)
+                              const Material& material)
     : dir_(dir),
       name_(c.name),
       dx_(c.particle_spacing),

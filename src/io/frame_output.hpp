@@ -25,7 +25,7 @@ class FrameOutput {
  public:
   // `initial` are the case's initial particles: the front is measured from where they start.
   FrameOutput(const Case& c, const std::filesystem::path& dir, const Particles<Dim>& initial, const Kernel& W,
-              const DruckerPrager& material);
+              const Material& material);
 
   // Continues the frames and tables of a checkpoint.
   void continue_from(const Checkpoint<Dim>& ck);

@@ -25,7 +25,6 @@
 
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
-#include "material/drucker_prager.hpp"
 
 namespace gransph {
 

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "case/case.hpp"
+#include "core/error.hpp"
 #include "reference/analytic.hpp"
 
 namespace gransph {
@@ -26,6 +30,26 @@ DruckerPrager DruckerPrager::from_parameters(double E, double nu, double frictio
   m.alpha_psi = alpha_of_angle(dilatancy_deg);
   m.kappa = reference::drucker_prager_kappa(cohesion, friction_deg);
   m.sin_phi = std::sin(friction_deg * deg);
+  return m;
+}
+
+DruckerPrager DruckerPrager::from_case(const Case& c) {
+  DruckerPrager m = from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle, c.dilatancy_angle, c.cohesion);
+  if (c.dp_fit == "simple_shear") {
+    // α = tan a/3 and κ = c: steady simple shear (ψ = 0) then carries τ = c + p tan φ (§6.2).
+    m.alpha_phi = std::tan(c.friction_angle * deg) / 3.0;
+    m.alpha_psi = std::tan(c.dilatancy_angle * deg) / 3.0;
+    m.kappa = c.cohesion;
+  }
+  if (c.pressure == "state") {
+    if (c.dilatancy_angle > 0.0)
+      throw CaseError(c.file, "[material] dilatancy_angle",
+                      fmt::format("{} deg with material.pressure = \"state\": a dilatant flow would move the critical "
+                                  "density, which this model keeps fixed; allowed: 0, or material.pressure = \"rate\"",
+                                  c.dilatancy_angle));
+    m.state_pressure = true;
+    m.state = {m.K, c.critical_density};
+  }
   return m;
 }
 
@@ -318,10 +342,37 @@ StressUpdate integrate_stress(const DruckerPrager& m, const Tensor3& sigma, cons
   return integrate_on<Dim>(m, sigma, strain_rate, spin, dt, &substeps, extra_rate);
 }
 
+namespace {
+// The state pressure's update (§6.1): σ = 0 below ρ_c; else the Jaumann–Hooke trial deviator,
+// returned radially to the cone's radius κ + 3α_φ p at the state's p (with ψ = 0 the plastic flow
+// is deviatoric and p is the density's, so the return at fixed p is the exact one).
 template <int Dim>
-StressUpdate DruckerPrager::update(const Tensor3& sigma, const Mat<Dim>& strain_rate, const Mat<Dim>& spin,
+StressUpdate update_at_state_pressure(const DruckerPrager& m, const Tensor3& sigma, double rho,
+                                      const Mat<Dim>& strain_rate, const Mat<Dim>& spin, double dt,
+                                      const Tensor3& extra_rate) {
+  if (!m.state.connected(rho)) return {Tensor3::Zero(), 0.0, false, 0.0};
+  const double p = m.state.pressure(rho);
+  Tensor3 s = trial_deviator<Dim>(sigma, strain_rate, spin, m.G, dt, extra_rate);
+  const double tau_trial = equivalent_shear_stress(s), tau_yield = m.kappa + 3.0 * m.alpha_phi * p;
+  StressUpdate out{s, 0.0, true, 0.0};
+  if (tau_trial > tau_yield) {
+    out.sigma = (tau_yield / tau_trial) * s;
+    const double dgamma = (tau_trial - tau_yield) / m.G;  // Δγᵖ: the shear the return removed
+    out.plastic_strain_increment = dgamma / std::sqrt(3.0), out.plastic_shear_rate = dgamma / dt;
+    out.elastic = false;
+  }
+  out.sigma.diagonal().array() -= p;
+  return out;
+}
+}  // namespace
+
+template <int Dim>
+StressUpdate DruckerPrager::update(const Tensor3& sigma, double rho, const Mat<Dim>& strain_rate, const Mat<Dim>& spin,
                                    double dt, const Substeps& substeps, const Tensor3& extra_rate) const {
-  return integrate_stress<Dim>(*this, sigma, strain_rate, spin, dt, substeps, extra_rate);
+  if (state_pressure) return update_at_state_pressure<Dim>(*this, sigma, rho, strain_rate, spin, dt, extra_rate);
+  StressUpdate out = integrate_stress<Dim>(*this, sigma, strain_rate, spin, dt, substeps, extra_rate);
+  out.plastic_shear_rate = std::sqrt(3.0) * out.plastic_strain_increment / dt;
+  return out;
 }
 
 template StressUpdate update_stress<2>(const DruckerPrager&, const Tensor3&, const Mat<2>&, const Mat<2>&, double,
@@ -336,10 +387,10 @@ template StressUpdate integrate_stress<2>(const DruckerPrager&, const Tensor3&, 
                                           const Substeps&, const Tensor3&);
 template StressUpdate integrate_stress<3>(const DruckerPrager&, const Tensor3&, const Mat<3>&, const Mat<3>&, double,
                                           const Substeps&, const Tensor3&);
-template StressUpdate DruckerPrager::update<2>(const Tensor3&, const Mat<2>&, const Mat<2>&, double, const Substeps&,
-                                               const Tensor3&) const;
-template StressUpdate DruckerPrager::update<3>(const Tensor3&, const Mat<3>&, const Mat<3>&, double, const Substeps&,
-                                               const Tensor3&) const;
+template StressUpdate DruckerPrager::update<2>(const Tensor3&, double, const Mat<2>&, const Mat<2>&, double,
+                                               const Substeps&, const Tensor3&) const;
+template StressUpdate DruckerPrager::update<3>(const Tensor3&, double, const Mat<3>&, const Mat<3>&, double,
+                                               const Substeps&, const Tensor3&) const;
 
 double DruckerPrager::yield_stress(const Tensor3& sigma) const {
   const double p_I = std::max(-sigma.trace(), 0.0);  // p_I = −I₁ (compression)

@@ -41,8 +41,8 @@ struct Stopwatch {
 template <int Dim>
 Solver<Dim>::Solver(const Case& c)
     : case_data_(c),
-      material_(material_from_case(c)),
-      diffusion_{c.diffusion_model, c.eta_min, c.eta_max, Dim},
+      material_(Material::from_case(c)),
+      diffusion_{c.diffusion_model, c.eta_min, c.eta_max, Dim, std::sin(c.friction_angle * deg)},
       kernel_(c.kernel_type, c.smoothing_length(), Dim),
       bed_(bed_of(c)),
       p_(build_particles<Dim>(c, bed_, domain_)),
@@ -59,6 +59,12 @@ Solver<Dim>::Solver(const Case& c)
       summation_density_(c.summation_density) {
   const bool shear = c.setup_kind == Setup::simple_shear;
   if (!shear) gravity_ = bed_.template gravity<Dim>(c.gravity);
+  // The density that carries each particle's initial stress (the state pressure's ρ_c(1 + p₀/K)),
+  // at the lattice's volume.
+  for (std::size_t a = 0; a < p_.n_material; ++a) {
+    const double rho = material_.initial_density(p_.sigma[a], p_.rho[a]);
+    if (rho != p_.rho[a]) p_.mass[a] *= rho / p_.rho[a], p_.rho[a] = rho;
+  }
   drho_dt_.assign(p_.n_material, 0.0);
   nbr_.set_skin(neighbour_skin_ratio * kernel_.support());
   // Cell order from the start: boundary particles never move, so they stay sorted.
@@ -80,8 +86,10 @@ Solver<Dim>::Solver(const Case& c)
   }
   build_neighbours();
   // The initial state: at rest, η from a zero strain rate (the upper clip), accelerations of σ⁰.
-  for (std::size_t a = 0; a < p_.n_material; ++a)
-    p_.eta[a] = diffusion_coefficient(diffusion_, material_, p_.sigma[a], Tensor3::Zero(), 0.0);
+  material_.visit([&](const auto& m) {
+    for (std::size_t a = 0; a < p_.n_material; ++a)
+      p_.eta[a] = diffusion_coefficient(diffusion_, m, p_.sigma[a], Tensor3::Zero(), 0.0);
+  });
   if (shear) {
     prescribe_shear_velocity();
   } else {
@@ -322,10 +330,10 @@ void Solver<Dim>::boundary_velocity() {
 // the summation density); then the stress update of each particle on its own. The options the
 // pair sums branch on are template arguments: no test of them per pair.
 template <int Dim>
-template <bool Summation, bool Corrected, bool StressDiffusion>
-void Solver<Dim>::velocity_gradient_and_stress(double dt) {
+template <bool Summation, bool Corrected, bool StressDiffusion, class Model>
+void Solver<Dim>::velocity_gradient_and_stress(double dt, const Model& material) {
   const std::size_t n = p_.n_material;
-  const double eta0 = material_.shear_modulus() * dt;  // μ_e Δt (I&G 13)
+  const double eta0 = material.shear_modulus() * dt;  // μ_e Δt (I&G 13)
   const bool moving_walls = case_data_.setup_kind == Setup::simple_shear;
   const double zeta_hc = case_data_.stress_diffusion * h_ * c_p_, eps = 0.01 * h_ * h_;
   const Substeps substeps{case_data_.substep_increment, case_data_.max_substeps};
@@ -414,12 +422,14 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt) {
     const M spin = 0.5 * (grad_u - grad_u.transpose());         // (I&G 5)
     // Stress diffusion ζ h c_p ∇²σ (Feng et al. 2021, as GeoDualSPHysics and SPHinXsys) joins the
     // elastic trial, before the corrections.
-    const StressUpdate s =
-        material_.template update<Dim>(sigma_a, strain_rate, spin, dt, substeps, zeta_hc * laplace_sigma);
+    // The density at the step's end (as the loop after this one stores it) for the state pressure.
+    const StressUpdate s = material.template update<Dim>(sigma_a, p_.rho[a] + dt * drho, strain_rate, spin, dt,
+                                                         substeps, zeta_hc * laplace_sigma);
     // With the stress diffusion the neighbours still read the old σ_a: written back below.
     (StressDiffusion ? sigma_new[a] : p_.sigma[a]) = s.sigma;
     p_.plastic_strain[a] += s.plastic_strain_increment;
-    p_.eta[a] = diffusion_coefficient<Dim>(diffusion_, material_, s.sigma, strain_rate, eta0);
+    p_.plastic_shear_rate[a] = s.plastic_shear_rate;
+    p_.eta[a] = diffusion_coefficient<Dim>(diffusion_, material, s.sigma, strain_rate, eta0);
   }
 }
 
@@ -437,12 +447,14 @@ void Solver<Dim>::stress_update(double dt) {
   auto& volume = volume_;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < p_.size(); ++i) volume[i] = p_.mass[i] / p_.rho[i];
-  with_options(
-      [&](auto summation, auto corrected, auto diffusion) {
-        velocity_gradient_and_stress<decltype(summation)::value, decltype(corrected)::value,
-                                     decltype(diffusion)::value>(dt);
-      },
-      summation_density_, corrected_gradient_, stress_diffusion);
+  material_.visit([&](const auto& model) {
+    with_options(
+        [&](auto summation, auto corrected, auto diffusion) {
+          velocity_gradient_and_stress<decltype(summation)::value, decltype(corrected)::value,
+                                       decltype(diffusion)::value>(dt, model);
+        },
+        summation_density_, corrected_gradient_, stress_diffusion);
+  });
   // Density and stress after every particle has read its neighbours' old values (I&G 1).
   std::size_t bad = n;
   const std::uint8_t* ghost = ghosts();
@@ -475,6 +487,7 @@ void Solver<Dim>::boundary_stress() {
   const std::size_t n = p_.n_material, N = p_.size();
   const V g = gravity_;
   const std::uint8_t* ghost = ghosts();
+  material_.visit([&](const auto& material) {
 #pragma omp parallel for schedule(static)
   for (std::size_t d = n; d < N; ++d) {
     if (ghost && ghost[d]) continue;
@@ -502,9 +515,10 @@ void Solver<Dim>::boundary_stress() {
     // A wall cannot pull on a granular material: the extrapolated stress obeys a tension cut-off
     // and the yield surface (on a slope the gravity correction lowers the pressure at the
     // upslope wall and could otherwise turn it into tension).
-    material_.limit_wall_contact(s);
+    material.limit_wall_contact(s);
     p_.sigma[d] = s;
   }
+  });
 }
 
 template <int Dim>
@@ -517,7 +531,7 @@ void Solver<Dim>::accelerations() {
   const bool viscous = diffusion_.model != Diffusion::none && diffusion_.model != Diffusion::artificial_viscosity;
   const bool artificial = diffusion_.model == Diffusion::artificial_viscosity;
   const bool contact = case_data_.contact_threshold > 0.0;
-  const double contact_threshold = case_data_.contact_threshold;
+  const double contact_threshold = case_data_.contact_threshold, K = material_.bulk_modulus();
   // In-plane σ/ρ² and V = m/ρ (of the updated ρ) of every particle, read by all its neighbours.
   s_rho2_.resize(p_.size());
   volume_.resize(p_.size());
@@ -531,7 +545,7 @@ void Solver<Dim>::accelerations() {
     // nothing else that keeps them apart, and would clump at free surfaces and cracks.
     if (i < n && contact) {
       const double excess = p_.rho[i] / rho0_ - 1.0 - contact_threshold;
-      if (excess > 0.0) s_rho2[i].diagonal().array() -= material_.bulk_modulus() * excess / (p_.rho[i] * p_.rho[i]);
+      if (excess > 0.0) s_rho2[i].diagonal().array() -= K * excess / (p_.rho[i] * p_.rho[i]);
     }
   }
 

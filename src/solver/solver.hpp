@@ -115,8 +115,8 @@ class Solver {
   void update_neighbours();
   void prescribe_shear_velocity();
   // The pair sums of stress_update() and accelerations(), templated on the options they branch on.
-  template <bool Summation, bool Corrected, bool StressDiffusion>
-  void velocity_gradient_and_stress(double dt);
+  template <bool Summation, bool Corrected, bool StressDiffusion, class Model>
+  void velocity_gradient_and_stress(double dt, const Model& material);
   template <bool Viscous, bool Artificial>
   void momentum();
   void advance_clock(double dt) { time_ += dt, last_dt_ = dt, ++steps_; }

@@ -116,7 +116,7 @@ TEST_CASE("bad case files name the file, the key and what is allowed", "[case]")
   CHECK_NOTHROW(load_case_from_string(with("numerics", "stress_diffusion = 0.15"), "cases/ok.toml"));
   CHECK_THAT(error_of(minimal, {parse_override("numerics.particle_spacing=0.003")}),
              Contains("--set numerics.particle_spacing=0.003") && Contains("whole particles"));
-  CHECK_THAT(error_of(minimal, {parse_override("column.k0=0.05")}), Contains("[column] k0") && Contains("cone"));
+  CHECK_THAT(error_of(minimal, {parse_override("column.k0=0.05")}), Contains("[column] k0") && Contains("yield surface"));
   // not TOML
   CHECK_THAT(error_of("[case\nname = 1"), Contains("cases/bad.toml") && Contains("line 1") && Contains("not valid TOML"));
   // NaN and inf are numbers TOML allows but no key does

@@ -79,7 +79,7 @@ TEST_CASE("the stress-free fraction counts flowing particles the tension cut-off
   for (const double cohesion : {0.0, 500.0}) {
     INFO("c = " << cohesion << " Pa");
     const DruckerPrager m = DruckerPrager::from_parameters(1e6, 0.3, 30.0, 0.0, cohesion);
-    const StressFreeTest t = stress_free_test(m, 0.01);
+    const StressFreeTest t = stress_free_test(Material(m), 0.01);
     // The state the cut-off leaves: a tensile stress through tension_crack and return_to_yield
     // (as update_stress applies them), at the apex only to round-off.
     Tensor3 cut = Tensor3::Zero();
@@ -87,12 +87,12 @@ TEST_CASE("the stress-free fraction counts flowing particles the tension cut-off
     cut(0, 1) = cut(1, 0) = 321.0;
     tension_crack(m, cut);
     return_to_yield(m, cut);
-    REQUIRE(is_stress_free(t, cut));
+    REQUIRE(is_stress_free(t, cut, 1000.0));
     Tensor3 loaded = -300.0 * Tensor3::Identity();  // ρ g h at the base of a 2 cm layer
-    REQUIRE_FALSE(is_stress_free(t, loaded));
+    REQUIRE_FALSE(is_stress_free(t, loaded, 1000.0));
     // Barely loaded: 0.1 Pa of compression below the apex is load, not round-off.
     const Tensor3 apex = (m.kappa / m.alpha_phi / 3.0) * Tensor3::Identity();
-    REQUIRE_FALSE(is_stress_free(t, apex - 0.1 / 3.0 * Tensor3::Identity()));
+    REQUIRE_FALSE(is_stress_free(t, apex - 0.1 / 3.0 * Tensor3::Identity(), 1000.0));
 
     Particles<2> p = block(10, 1, dx);
     for (std::size_t a = 0; a < 10; ++a) p.sigma[a] = loaded;
@@ -104,7 +104,7 @@ TEST_CASE("the stress-free fraction counts flowing particles the tension cut-off
     CHECK(d.stress_free_fraction == Approx(3.0 / 8.0));
   }
   // Nothing flows: undefined, not zero.
-  const DruckerPrager m = DruckerPrager::from_parameters(1e6, 0.3, 30.0, 0.0, 0.0);
+  const Material m(DruckerPrager::from_parameters(1e6, 0.3, 30.0, 0.0, 0.0));
   CHECK(std::isnan(measure(block(4, 4, dx), flat, 0.0, dx, gap, 0.04, stress_free_test(m, 0.01)).stress_free_fraction));
 }
 
@@ -194,7 +194,7 @@ TEST_CASE("a frame measured in parts (MPI ranks) gives the whole set's figures t
     p.u[a] = Vec<2>(0.1 + 0.37 * std::sin(1.3 * a), 0.05 * std::cos(0.7 * a));
     if (a % 3) p.sigma[a] = -100.0 * Tensor3::Identity();  // the others stress-free
   }
-  const StressFreeTest sf{0.0, 1e-6, 0.01};
+  const StressFreeTest sf = stress_free_test(Material(DruckerPrager::from_parameters(1e3, 0.3, 30.0, 0.0, 0.0)), 0.01);
   const FrameDiagnostics whole = measure(p, flat, 0.3, dx, gap, 0.2, sf);
   std::array<Particles<2>, 3> parts;
   for (std::size_t a = 0; a < p.n_material; ++a)

@@ -102,7 +102,7 @@ TEST_CASE("diffusion coefficient: the options and the clip", "[material]") {
   s(0, 0) = s(1, 1) = s(2, 2) = -1000;
   Tensor3 rate = Tensor3::Zero();
   rate(0, 1) = rate(1, 0) = 5.0;  // |ε̇| = √(½ ε̇:ε̇) = 5
-  DiffusionParameters p{Diffusion::dp, 0.01, 100.0};
+  DiffusionParameters p{Diffusion::dp, 0.01, 100.0, 2, m.sin_phi};
   CHECK(diffusion_coefficient(p, m, s, rate, 3.0) == Approx(m.alpha_phi * 3000 / (2 * 5.0)));
   p.model = Diffusion::mc;
   CHECK(diffusion_coefficient(p, m, s, rate, 3.0) == Approx(1000 * 0.5 / (2 * 5.0)));
@@ -198,7 +198,7 @@ bool touched_apex(const DruckerPrager& m, const Tensor3& sigma, const Mat<2>& ra
   Tensor3 s = sigma;
   for (int k = 0; k < n; ++k) {
     s = update_stress<3>(m, s, Mat<3>(embed<2>(rate)), Mat<3>(embed<2>(spin)), dt / n).sigma;
-    if (m.is_stress_free(s, 1e-6 * 1e4)) return true;
+    if (m.at_apex(s, 1e-6 * 1e4)) return true;
   }
   return false;
 }
