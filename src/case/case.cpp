@@ -83,7 +83,8 @@ const std::vector<Spec>& schema() {
       {"material", "dilatancy_angle", &Case::dilatancy_angle, 0.0, "deg", 0.0, 60.0, false, false, {},
        "dilatancy angle ψ (≤ φ; 0: no volume change in plastic flow)"},
       {"material", "cohesion", &Case::cohesion, 0.0, "Pa", 0.0, 1e9, false, false, {}, "cohesion c"},
-      {"material", "pressure", &Case::pressure, "rate", "", -inf, inf, false, false, {"rate", "state"},
+      {"material", "pressure", &Case::pressure, Computed{"the model's: \"rate\" for drucker_prager"}, "", -inf, inf,
+       false, false, {"rate", "state"},
        "rate: the pressure of Hooke's rate form with the tension cut-off (I&G 3, Bui et al. 2008); state: "
        "p = K max(0, ρ/ρ_c − 1) from the carried density, σ = 0 below ρ_c (docs/method.md §6.1)"},
       {"material", "critical_density", &Case::critical_density, Computed{"material.density"}, "kg/m^3", 1.0, 1e5,
@@ -152,7 +153,8 @@ const std::vector<Spec>& schema() {
        false, false, {"summation", "continuity"},
        "continuity: Dρ/Dt = Σ m_b u_ab·∇W (I&G 1); summation: Σ m_b W_ab with the free-surface form "
        "ρ_Σ + max(0, ρ_prev − ρ_Σ) ρ₀/ρ_prev (no drift of density against particle spacing)"},
-      {"numerics", "diffusion", &Case::diffusion, "dp", "", -inf, inf, false, false,
+      {"numerics", "diffusion", &Case::diffusion, Computed{"the model's: \"dp\" for drucker_prager"}, "", -inf, inf,
+       false, false,
        {"dp", "mc", "eta0", "none", "artificial_viscosity"},
        "stabilisation: dp (Drucker–Prager η, I&G), mc (Mohr–Coulomb η), eta0 (μ_eΔt), none, or Monaghan artificial viscosity"},
       {"numerics", "eta_max", &Case::eta_max, Computed{"(κ + α_φ ρ g cosθ H) / (4 √(g/H)): η_DP at the column base (θ: the bed under it) at |ε̇| = 2√(g/H); simple shear: τ_y/γ̇"}, "Pa s",
@@ -576,6 +578,10 @@ class Loader {
       c.bed_width = c.dimension == 3 ? (c.shape == "cylinder" ? c.length : c.depth) : 0.0;
     } else if (key == "bed.side_walls") {
       c.side_walls = c.dimension == 3 && c.shape == "box";
+    } else if (key == "material.pressure") {
+      c.pressure = Material::defaults_of(c.material_model).pressure;
+    } else if (key == "numerics.diffusion") {
+      c.diffusion = Material::defaults_of(c.material_model).diffusion;
     } else if (key == "material.critical_density") {
       c.critical_density = c.density;
     } else if (key == "numerics.density") {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "case/case.hpp"
+#include "material/material.hpp"
 #include "core/error.hpp"
 #include "parallel/communicator.hpp"
 #include "solver/run.hpp"
@@ -161,6 +162,11 @@ int gransph_main(int argc, char** argv) {
     if (*check) {
       const gransph::Case c = gransph::load_case(case_file, parse_overrides(sets));
       std::cout << gransph::to_toml(c);
+      // What the model carries in slow steady shear, and the steepest bed a cohesionless layer rests on.
+      const auto m = gransph::Material::from_case(c);
+      std::cout << fmt::format("\n# material: {}; flowing friction (slow simple shear) {:.4g} = tan {:.4g} deg; "
+                               "arrest angle {:.4g} deg\n", m.name(), m.flowing_friction(), m.arrest_angle(),
+                               m.arrest_angle());
       return 0;
     }
     if (*run) {

@@ -14,6 +14,9 @@ struct Case;
 
 struct DruckerPrager {
   static constexpr const char* name = "drucker_prager";
+  // The defaults of a case that names this model (the paper's: the rate pressure, the I&G η).
+  static constexpr const char* default_pressure = "rate";
+  static constexpr const char* default_diffusion = "dp";
   double youngs_modulus, poisson_ratio;
   double lambda_e, G, K;      // Lamé constants and bulk modulus (I&G 6)
   double alpha_phi, alpha_psi;  // yield and potential slopes (I&G 10, 11)

@@ -20,6 +20,17 @@ Models model_named(const std::string& name, const Case& c) {
   }
 }
 
+template <std::size_t I = 0>
+Material::Defaults defaults_named(const std::string& name) {
+  if constexpr (I == std::variant_size_v<Models>) {
+    throw Error("internal: no material model \"" + name + "\"");
+  } else {
+    using M = std::variant_alternative_t<I, Models>;
+    if (name == M::name) return {M::default_pressure, M::default_diffusion};
+    return defaults_named<I + 1>(name);
+  }
+}
+
 template <std::size_t... I>
 std::vector<std::string> names_of(std::index_sequence<I...>) {
   return {std::variant_alternative_t<I, Models>::name...};
@@ -29,6 +40,8 @@ std::vector<std::string> names_of(std::index_sequence<I...>) {
 Material Material::from_case(const Case& c) { return Material(model_named(c.material_model, c)); }
 
 std::vector<std::string> Material::names() { return names_of(std::make_index_sequence<std::variant_size_v<Models>>{}); }
+
+Material::Defaults Material::defaults_of(const std::string& model) { return defaults_named(model); }
 
 std::string Material::name() const {
   return visit([](const auto& m) { return std::string(m.name); });

@@ -2,6 +2,7 @@
 // The material seam (docs/method.md §1, §6): everything the solver, the wall contact, the diffusive
 // term, the diagnostics and the output ask of a constitutive model. A model is a value type with
 //   static constexpr const char* name                  its material.model value
+//   static constexpr const char* default_pressure, default_diffusion   a case's defaults for it
 //   static Model from_case(const Case&)                its keys read and checked (errors name them)
 //   StressUpdate update<Dim>(σ, ρ, ε̇, ω, Δt, substeps, extra_rate) const   one particle's stress step
 //   double yield_stress(σ) const                       the strength the diffusive term's η uses (I&G 15)
@@ -32,6 +33,11 @@ class Material {
   static Material from_case(const Case& c);
   // The names material.model allows, in registration order (the first is the default).
   static std::vector<std::string> names();
+  // The model's defaults of material.pressure and numerics.diffusion (the name must be registered).
+  struct Defaults {
+    std::string pressure, diffusion;
+  };
+  static Defaults defaults_of(const std::string& model);
   // A model built by hand (tests).
   explicit Material(Models m) : model_(std::move(m)) {}
 
