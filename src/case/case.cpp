@@ -184,6 +184,10 @@ const std::vector<Spec>& schema() {
        "ρ₀ by more than this, so stress-free particles cannot clump (0: off; not in I&G, a regularisation)"},
       {"numerics", "stress_diffusion", &Case::stress_diffusion, 0.0, "", 0.0, 10.0, false, false, {},
        "ζ of the stress diffusion Dσ/Dt += ζ h c_p ∇²(σ − σ_hydrostatic) (Feng et al. 2021; 0: off; ζ × cfl ≤ 0.1)"},
+      {"numerics", "density_diffusion", &Case::density_diffusion,
+       Computed{"0.1 with material.pressure = \"state\", else 0"}, "", 0.0, 1.0, false, false, {},
+       "δ of the density diffusion Dρ/Dt += δ h c_p ∇²(ρ − ρ_hydrostatic) (δ-SPH, Molteni & Colagrossi 2009) with the "
+       "continuity density: it keeps the carried density's particle noise below the state pressure's p/K (0: off)"},
       {"numerics", "reorder_interval", &Case::reorder_interval, 100, "steps", 0.0, 1e9, false, false, {},
        "re-sort material particles by cell every this many steps (0: never)"},
       // [shear]
@@ -586,6 +590,8 @@ class Loader {
       c.critical_density = c.density;
     } else if (key == "numerics.density") {
       c.density_update = c.pressure == "state" ? "continuity" : "summation";
+    } else if (key == "numerics.density_diffusion") {
+      c.density_diffusion = c.pressure == "state" ? 0.1 : 0.0;
     } else if (key == "numerics.contact_threshold") {
       c.contact_threshold = c.pressure == "state" ? 0.0 : 0.02;
     } else if (key == "numerics.eta_min") {
@@ -669,6 +675,13 @@ class Loader {
       fail("numerics", "stress_diffusion", fmt::format("{} with cfl = {} exceeds the explicit diffusion limit; allowed: "
                                                        "stress_diffusion × cfl <= 0.1 (here value <= {:.3g})",
                                                        c.stress_diffusion, c.cfl, 0.1 / c.cfl));
+    if (c.density_diffusion * c.cfl > 0.1)
+      fail("numerics", "density_diffusion", fmt::format("{} with cfl = {} exceeds the explicit diffusion limit; allowed: "
+                                                        "density_diffusion × cfl <= 0.1 (here value <= {:.3g})",
+                                                        c.density_diffusion, c.cfl, 0.1 / c.cfl));
+    if (c.density_diffusion > 0.0 && c.density_update == "summation")
+      fail("numerics", "density_diffusion", "acts on the continuity density; allowed: 0 with numerics.density = "
+                                            "\"summation\"");
     if (c.eta_min > c.eta_max)
       fail("numerics", "eta_min", fmt::format("{} Pa s exceeds eta_max = {} Pa s; allowed: 0 <= eta_min <= eta_max", c.eta_min, c.eta_max));
     if (!(c.critical_density >= 0.5 * c.density && c.critical_density <= 2.0 * c.density))

@@ -63,6 +63,7 @@ struct Case {
   int max_substeps;
   double av_alpha, av_beta, contact_threshold;
   double stress_diffusion;  // ζ of the stress diffusion (Feng et al. 2021)
+  double density_diffusion;  // δ of the δ-SPH density diffusion (Molteni & Colagrossi 2009)
   int reorder_interval;
   // [shear]
   double shear_rate, shear_pressure, shear_k0;

@@ -336,6 +336,12 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt, const Model& material)
   const double eta0 = material.shear_modulus() * dt;  // μ_e Δt (I&G 13)
   const bool moving_walls = case_data_.setup_kind == Setup::simple_shear;
   const double zeta_hc = case_data_.stress_diffusion * h_ * c_p_, eps = 0.01 * h_ * h_;
+  // δ-SPH density diffusion δ h c_p ∇²(ρ − ρ_static) (Molteni & Colagrossi 2009, docs/method.md §6.1):
+  // the geostatic difference of the state pressure's density, ρ_c (1 + 2K₀)/3 ρ₀ (g·x_ab)/K (the mean
+  // stress of σ_v = ρ₀ g depth with σ_h = σ_zz = K₀ σ_v), is removed, so the geostatic state is left alone.
+  const double delta_hc = case_data_.density_diffusion * h_ * c_p_;
+  const double static_drho =
+      case_data_.critical_density * rho0_ * (1.0 + 2.0 * case_data_.k0) / (3.0 * material.bulk_modulus());
   const Substeps substeps{case_data_.substep_increment, case_data_.max_substeps};
   const auto& volume = volume_;
   auto& sigma_new = sigma_new_;
@@ -371,7 +377,14 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt, const Model& material)
       // Continuity sees the wall's own velocity (at rest), not the mirrored dummy velocity
       // (Adami et al. 2012): a particle sliding along the bed neither compresses nor dilates.
       // (The simple-shear frame moves with the prescribed field: its velocity is its own.)
-      if constexpr (!Summation) drho -= p_.mass[b] * (!wall || moving_walls ? du : V(-ua)).dot(gradW);
+      if constexpr (!Summation) {
+        drho -= p_.mass[b] * (!wall || moving_walls ? du : V(-ua)).dot(gradW);
+        if (!wall && delta_hc > 0.0) {
+          const double r2 = x_ab.squaredNorm();
+          const double d = p_.rho[a] - p_.rho[b] - static_drho * gravity_.dot(x_ab);
+          drho += delta_hc * 2.0 * V_b * F * r2 / (r2 + eps) * d;
+        }
+      }
     };
     auto q = nbr_.begin(a);
     if constexpr (Summation && !StressDiffusion) {

@@ -68,32 +68,38 @@ std::string slurp(const fs::path& p) {
 }
 }  // namespace
 
+// With each pressure: the rate form (I&G 3), and the density state (docs/method.md §6.1: the carried
+// density starts at ρ_c(1 + p₀/K) and stays there at rest, so σ_yy does).
 TEST_CASE("a column at rest in a box keeps the geostatic state and stays above the bed",
           "[verification][geostatic]") {
-  const Case c = load_case_from_string(box, "box.toml");
-  Solver<2> s(c);
-  run_to(s, 0.15);  // ≈ 60 P-wave transits of the column
-  const Particles<2>& p = s.particles();
-  const double H = c.height, rho_g = c.density * c.gravity;
-  int checked = 0;
-  double worst = 0.0;
-  for (std::size_t a = 0; a < p.n_material; ++a) {
-    REQUIRE(p.x[a].y() > 0.0);                 // nothing entered the bed
-    REQUIRE(p.x[a].x() > 0.0);                 // nor the walls
-    REQUIRE(p.x[a].x() < c.width);
-    const double depth = H - p.x0[a].y();
-    if (depth < 0.2 * H || depth > 0.8 * H) continue;  // away from the free surface and the bed
-    const double expected = -rho_g * depth;
-    worst = std::max(worst, std::abs(p.sigma[a](1, 1) / expected - 1.0));
-    ++checked;
+  const Overrides variants[] = {{}, {{"material.pressure", "\"state\""}}};
+  for (const Overrides& ov : variants) {
+    const Case c = load_case_from_string(box, "box.toml", ov);
+    INFO("model " << c.material_model << ", pressure " << c.pressure);
+    Solver<2> s(c);
+    run_to(s, 0.15);  // ≈ 60 P-wave transits of the column
+    const Particles<2>& p = s.particles();
+    const double H = c.height, rho_g = c.density * c.gravity;
+    int checked = 0;
+    double worst = 0.0;
+    for (std::size_t a = 0; a < p.n_material; ++a) {
+      REQUIRE(p.x[a].y() > 0.0);                 // nothing entered the bed
+      REQUIRE(p.x[a].x() > 0.0);                 // nor the walls
+      REQUIRE(p.x[a].x() < c.width);
+      const double depth = H - p.x0[a].y();
+      if (depth < 0.2 * H || depth > 0.8 * H) continue;  // away from the free surface and the bed
+      const double expected = -rho_g * depth;
+      worst = std::max(worst, std::abs(p.sigma[a](1, 1) / expected - 1.0));
+      ++checked;
+    }
+    INFO("worst relative error of σ_yy against ρ g depth: " << worst);
+    CHECK(checked > 100);
+    CHECK(worst < 0.05);
+    // Settled: the column is still (elastic settlement only).
+    double vmax = 0.0;
+    for (std::size_t a = 0; a < p.n_material; ++a) vmax = std::max(vmax, p.u[a].norm());
+    CHECK(vmax < 0.01);
   }
-  INFO("worst relative error of σ_yy against ρ g depth: " << worst);
-  CHECK(checked > 100);
-  CHECK(worst < 0.05);
-  // Settled: the column is still (elastic settlement only).
-  double vmax = 0.0;
-  for (std::size_t a = 0; a < p.n_material; ++a) vmax = std::max(vmax, p.u[a].norm());
-  CHECK(vmax < 0.01);
 }
 
 TEST_CASE("no particle is lost and the flowing column keeps its volume (ψ = 0)", "[verification][conservation]") {
