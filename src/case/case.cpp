@@ -138,6 +138,11 @@ const std::vector<Spec>& schema() {
        false, {}, "3D: walls along both edges of the bed (z = 0 and z = bed.width): a channel"},
       {"bed", "side_wall_condition", &Case::side_condition, "free-slip", "", -inf, inf, false, false,
        {"no-slip", "free-slip", "friction"}, "3D: the side walls' condition (friction: bed.friction_angle)"},
+      {"bed", "channel_width", &Case::channel_width, 0.0, "m", 0.0, 1e4, false, false, {},
+       "2D: the width W of a laboratory channel whose two side walls grip the flow (docs/method.md §6.4): a force "
+       "tan δ_w · 2|σ_zz|/W per unit volume against each moving particle's velocity (0: no walls, plane strain)"},
+      {"bed", "side_wall_friction_angle", &Case::side_wall_friction_angle, 0.0, "deg", 0.0, 89.0, false, false, {},
+       "2D: δ_w, the Coulomb friction angle of the channel's side walls (with bed.channel_width)"},
       // [numerics]
       {"numerics", "particle_spacing", &Case::particle_spacing, Required{}, "m", 0.0, inf, true, false, {},
        "initial particle spacing Δx"},
@@ -675,6 +680,10 @@ class Loader {
       fail("numerics", "stress_diffusion", fmt::format("{} with cfl = {} exceeds the explicit diffusion limit; allowed: "
                                                        "stress_diffusion × cfl <= 0.1 (here value <= {:.3g})",
                                                        c.stress_diffusion, c.cfl, 0.1 / c.cfl));
+    if (c.channel_width > 0.0 && c.dimension != 2)
+      fail("bed", "channel_width", "is for 2D (a 3D run has its side walls: bed.side_walls); allowed: 0 in 3D");
+    if (c.side_wall_friction_angle > 0.0 && !(c.channel_width > 0.0))
+      fail("bed", "side_wall_friction_angle", "is set without bed.channel_width; allowed: 0, or give the width");
     if (c.density_diffusion * c.cfl > 0.1)
       fail("numerics", "density_diffusion", fmt::format("{} with cfl = {} exceeds the explicit diffusion limit; allowed: "
                                                         "density_diffusion × cfl <= 0.1 (here value <= {:.3g})",

@@ -52,6 +52,8 @@ struct Case {
   double runout_length;  // a horizontal run-out zone after a straight bed (a flume), 0: none
   double bed_width;             // 3D: the bed's extent across (z)
   bool side_walls;              // 3D: walls at z = 0 and z = bed_width
+  double channel_width;         // 2D: the width W of a quasi-2D channel whose side walls grip (0: none)
+  double side_wall_friction_angle;  // their friction angle δ_w
   std::string side_condition;   // their condition
 
   // [numerics]

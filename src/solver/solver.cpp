@@ -448,6 +448,7 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt, const Model& material)
 
 template <int Dim>
 void Solver<Dim>::stress_update(double dt) {
+  last_stress_dt_ = dt;
   forward({"u"}, Ghosts::boundary);  // from boundary_velocity (x, ρ, σ: as forwarded since they changed)
   Stopwatch sw{timers_.stress};
   const std::size_t n = p_.n_material;
@@ -575,6 +576,11 @@ void Solver<Dim>::momentum() {
   const std::size_t n = p_.n_material;
   const double eps = 0.01 * h_ * h_;
   const double av_alpha = case_data_.av_alpha, av_beta = case_data_.av_beta;
+  // The side walls of a quasi-2D channel (docs/method.md §6.4): Coulomb friction tan δ_w 2|σ_zz|/W per
+  // unit volume against the velocity, at most what stops the particle within the step.
+  const bool channel = Dim == 2 && case_data_.channel_width > 0.0 && last_stress_dt_ > 0.0;
+  const double wall_grip = channel ? 2.0 * std::tan(case_data_.side_wall_friction_angle * deg) / case_data_.channel_width : 0.0;
+  const double inv_dt = channel ? 1.0 / last_stress_dt_ : 0.0;
   const auto& s_rho2 = s_rho2_;
   const std::uint8_t* ghost = ghosts();
   const auto& volume = volume_;
@@ -673,6 +679,10 @@ void Solver<Dim>::momentum() {
       const double limit = tan_bed_friction_ * push, t = tangential.norm();
       acc += push * nrm + (t > limit ? limit / t : 1.0) * tangential;
     }  // (no push, no grip)
+    if (channel) {
+      const double speed = ua.norm();
+      if (speed > 0.0) acc -= std::min(wall_grip * std::abs(p_.sigma[a](2, 2)) * inv_rho_a, speed * inv_dt) / speed * ua;
+    }
     p_.a[a] = acc + gravity_;
   }
 }

@@ -159,6 +159,7 @@ class Solver {
   mutable std::string held_error_;  // under MPI: fail()'s message until the next reduction
   double busy_at_migrate_ = 0.0;    // under MPI: timers_.total() at the last migration
   double time_ = 0.0, last_dt_ = 0.0;
+  double last_stress_dt_ = 0.0;  // the step of the last stress_update (the channel walls' limit)
   long steps_ = 0;
   std::vector<double> drho_dt_;
   std::vector<M> s_rho2_;  // σ/ρ² in the dimension's space per particle, scratch of accelerations()

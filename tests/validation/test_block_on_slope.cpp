@@ -76,6 +76,42 @@ TEST_CASE("a solid block on a Coulomb bed inclined above its friction angle slid
   CHECK(a == Approx(exact).epsilon(0.05));
 }
 
+// The side walls of a quasi-2D channel (bed.channel_width W, bed.side_wall_friction_angle δ_w;
+// docs/method.md §6.4) brake each moving particle by tan δ_w 2|σ_zz|/(ρW). On the Coulomb bed the
+// solid block's mean velocity then gains g(sin θ − cos θ tan δ) − tan δ_w 2⟨|σ_zz|/ρ⟩/W, ⟨⟩ over the
+// block and over every step of the window (its σ_zz, that of its own weight in plane strain, bounces
+// by ±15 % as it settles, so the brake is averaged step by step, not sampled). Within 5 % of the bed's
+// term: the test above holds the bed's alone to that.
+TEST_CASE("a solid block in a channel slides at the Coulomb bed's acceleration less the side walls' friction",
+          "[verification][block][channel]") {
+  const Case c = load_case(std::string(GRANSPH_SOURCE_DIR) + "/cases/validation/block_slope_35.toml",
+                           {{"case.end_time", "0.2"}, {"bed.channel_width", "0.08"}, {"bed.side_wall_friction_angle", "20"}});
+  Solver<2> s(c);
+  auto mean_u = [&] {
+    const Particles<2>& p = s.particles();
+    double u = 0;
+    for (std::size_t a = 0; a < p.n_material; ++a) u += p.u[a].x();
+    return u / static_cast<double>(p.n_material);
+  };
+  const double grip = std::tan(c.side_wall_friction_angle * reference::degree) * 2.0 / c.channel_width;
+  run_to(s, 0.05);
+  const double u0 = mean_u(), t0 = s.time();
+  double brake = 0;
+  while (s.time() < 0.2 - 1e-15) {
+    const double dt = std::min(s.stable_dt(), 0.2 - s.time());
+    const Particles<2>& p = s.particles();
+    double b = 0;
+    for (std::size_t a = 0; a < p.n_material; ++a) b += std::abs(p.sigma[a](2, 2)) / p.rho[a];
+    brake += dt * grip * b / static_cast<double>(p.n_material);
+    s.step(dt);
+  }
+  const double a = (mean_u() - u0) / (s.time() - t0), walls = brake / (s.time() - t0);
+  const double bed = reference::rigid_block_acceleration(c.gravity, c.inclination, c.bed_friction_angle);
+  INFO("acceleration " << a << " m/s², the Coulomb bed's " << bed << " m/s² less the walls' " << walls << " m/s²");
+  REQUIRE(walls > 0.2 * bed);  // a brake the measurement can tell
+  CHECK(a == Approx(bed - walls).margin(0.05 * bed));
+}
+
 TEST_CASE("a cohesionless block on a bed steeper than its friction angle slides on its own base",
           "[verification][block]") {
   const Case c = block("35_granular");
