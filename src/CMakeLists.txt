@@ -5,6 +5,7 @@ add_library(gransph_solver STATIC
   sph/neighbours.cpp
   material/drucker_prager.cpp
   material/material.cpp
+  material/mu_i.cpp
   material/diffusion.cpp
   particles/particles.cpp
   case/case.cpp

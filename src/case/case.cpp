@@ -73,17 +73,18 @@ const std::vector<Spec>& schema() {
        "columns (cases/README.md, Slip surfaces)"},
       // [material]
       {"material", "model", &Case::material_model, "drucker_prager", "", -inf, inf, false, false, Material::names(),
-       "the constitutive model: drucker_prager (Ikari & Gotoh 2016, elastic–perfectly plastic; docs/method.md §1)"},
+       "the constitutive model: drucker_prager (Ikari & Gotoh 2016, elastic–perfectly plastic; docs/method.md §1) or "
+       "mu_i (elastic–viscoplastic μ(I), Jop et al. 2006 with the return of Dunatunga & Kamrin 2015; §6.3)"},
       {"material", "density", &Case::density, Required{}, "kg/m^3", 1.0, 1e5, false, false, {},
        "initial density ρ₀ (with the state pressure the reference: the column starts at ρ_c (1 + p₀/K))"},
       {"material", "youngs_modulus", &Case::youngs_modulus, Required{}, "Pa", 0.0, 1e12, true, false, {}, "Young's modulus E"},
       {"material", "poisson_ratio", &Case::poisson_ratio, Required{}, "", 0.0, 0.5, false, true, {}, "Poisson's ratio ν"},
       {"material", "friction_angle", &Case::friction_angle, Required{}, "deg", 0.0, 60.0, true, false, {},
-       "internal friction angle φ"},
+       "internal friction angle φ (mu_i: the static φ_s, μ_s = tan φ_s)"},
       {"material", "dilatancy_angle", &Case::dilatancy_angle, 0.0, "deg", 0.0, 60.0, false, false, {},
        "dilatancy angle ψ (≤ φ; 0: no volume change in plastic flow)"},
       {"material", "cohesion", &Case::cohesion, 0.0, "Pa", 0.0, 1e9, false, false, {}, "cohesion c"},
-      {"material", "pressure", &Case::pressure, Computed{"the model's: \"rate\" for drucker_prager"}, "", -inf, inf,
+      {"material", "pressure", &Case::pressure, Computed{"the model's: \"rate\" for drucker_prager, \"state\" for mu_i"}, "", -inf, inf,
        false, false, {"rate", "state"},
        "rate: the pressure of Hooke's rate form with the tension cut-off (I&G 3, Bui et al. 2008); state: "
        "p = K max(0, ρ/ρ_c − 1) from the carried density, σ = 0 below ρ_c (docs/method.md §6.1)"},
@@ -93,6 +94,15 @@ const std::vector<Spec>& schema() {
        {"plane_strain", "simple_shear"},
        "Drucker–Prager's cone from φ and c: plane_strain α_φ = tan φ/√(9 + 12 tan²φ), κ = 3c/√(9 + 12 tan²φ) (Bui et "
        "al. 2008; flows at τ/p = 3α_φ ≈ sin φ); simple_shear α_φ = tan φ/3, κ = c (flows at τ = c + p tan φ)"},
+      // μ(I): the defaults are the glass beads of Jop, Forterre & Pouliquen (2005)
+      {"material", "dynamic_friction_angle", &Case::dynamic_friction_angle, 32.76, "deg", 0.0, 80.0, true, true, {},
+       "mu_i: φ₂, μ₂ = tan φ₂ the friction μ(I) tends to at large I (> friction_angle, whose tan is μ_s)"},
+      {"material", "inertial_number_scale", &Case::inertial_number_scale, 0.279, "", 0.0, 100.0, true, false, {},
+       "mu_i: I₀ in μ(I) = μ_s + (μ₂ − μ_s)/(I₀/I + 1)"},
+      {"material", "grain_diameter", &Case::grain_diameter, 0.0005, "m", 0.0, 1.0, true, false, {},
+       "mu_i: d in the inertial number I = γ̇ d/√(p/ρ_s)"},
+      {"material", "grain_density", &Case::grain_density, 2450.0, "kg/m^3", 1.0, 1e5, false, false, {},
+       "mu_i: ρ_s, the grains' own density (≥ critical_density)"},
       // [column]
       {"column", "width", &Case::width, Computed{"required, but 2 × column.radius for a cylinder"}, "m", 0.0, 1e3, true, false, {},
        "column (or shear block) extent along the bed"},
@@ -158,7 +168,7 @@ const std::vector<Spec>& schema() {
        false, false, {"summation", "continuity"},
        "continuity: Dρ/Dt = Σ m_b u_ab·∇W (I&G 1); summation: Σ m_b W_ab with the free-surface form "
        "ρ_Σ + max(0, ρ_prev − ρ_Σ) ρ₀/ρ_prev (no drift of density against particle spacing)"},
-      {"numerics", "diffusion", &Case::diffusion, Computed{"the model's: \"dp\" for drucker_prager"}, "", -inf, inf,
+      {"numerics", "diffusion", &Case::diffusion, Computed{"the model's: \"dp\" for drucker_prager, \"artificial_viscosity\" for mu_i"}, "", -inf, inf,
        false, false,
        {"dp", "mc", "eta0", "none", "artificial_viscosity"},
        "stabilisation: dp (Drucker–Prager η, I&G), mc (Mohr–Coulomb η), eta0 (μ_eΔt), none, or Monaghan artificial viscosity"},

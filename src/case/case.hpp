@@ -36,6 +36,8 @@ struct Case {
   std::string pressure;     // "rate" (I&G 3 with the tension cut-off) | "state" (from ρ, docs/method.md §6.1)
   double critical_density;  // ρ_c of the state pressure
   std::string dp_fit;       // Drucker–Prager's α_φ: "plane_strain" (Bui) | "simple_shear" (tan φ/3)
+  // μ(I): φ₂, I₀, the grain diameter d and the grain density ρ_s
+  double dynamic_friction_angle, inertial_number_scale, grain_diameter, grain_density;
   // [column]
   double width, height, k0;
   std::string shape;     // "box" | "cylinder" (3D)

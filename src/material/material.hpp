@@ -20,12 +20,13 @@
 
 #include "core/types.hpp"
 #include "material/drucker_prager.hpp"
+#include "material/mu_i.hpp"
 
 namespace gransph {
 
 struct Case;
 
-using Models = std::variant<DruckerPrager>;
+using Models = std::variant<DruckerPrager, MuI>;
 
 class Material {
  public:

@@ -69,10 +69,10 @@ std::string slurp(const fs::path& p) {
 }  // namespace
 
 // With each pressure: the rate form (I&G 3), and the density state (docs/method.md §6.1: the carried
-// density starts at ρ_c(1 + p₀/K) and stays there at rest, so σ_yy does).
+// density starts at ρ_c(1 + p₀/K) and stays there at rest, so σ_yy does), for both models.
 TEST_CASE("a column at rest in a box keeps the geostatic state and stays above the bed",
           "[verification][geostatic]") {
-  const Overrides variants[] = {{}, {{"material.pressure", "\"state\""}}};
+  const Overrides variants[] = {{}, {{"material.pressure", "\"state\""}}, {{"material.model", "\"mu_i\""}}};
   for (const Overrides& ov : variants) {
     const Case c = load_case_from_string(box, "box.toml", ov);
     INFO("model " << c.material_model << ", pressure " << c.pressure);
