@@ -1,5 +1,5 @@
 # gransph_render: PNG sequences of a run's VTU/PVD output, drawn off-screen with VTK + OSMesa.
-# See /work/shared/design/RENDERING.md for why the pieces below are as they are.
+# render/README.md says why the pieces below are as they are.
 
 # The top-level CMakeLists finds VTK with these components too (their imported dependencies
 # must be visible where VTK is first found); finding it again here keeps ${VTK_LIBRARIES} ours.

@@ -199,10 +199,10 @@ struct Report {
       size_t i1 = 1;
       while (i1 < gam.size() && gam[i1] <= 0) ++i1;
       if (i1 < gam.size()) fig.push_back({r.id, "G (τ/γ, first step)", "MPa", tau[i1] / gam[i1] / 1e6, G / 1e6,
-                                          0.99 * G / 1e6, 1.01 * G / 1e6, "METHOD.md §1, 1 % (as the verification test)"});
+                                          0.99 * G / 1e6, 1.01 * G / 1e6, "docs/method.md §1, 1 % (as the verification test)"});
       if (k0 == 1.0) {
         fig.push_back({r.id, "τ at γ = " + num(100 * gmax, 2) + " %", "Pa", tau.back(), tau_y, 0.99 * tau_y,
-                       1.01 * tau_y, "REFERENCE.md: τ_y = 3 α_φ p₀, 1 %"});
+                       1.01 * tau_y, "cases/reference/README.md: τ_y = 3 α_φ p₀, 1 %"});
       } else {
         // First yield lies between two output rows: the first plastic row must be the first past γ_y.
         size_t iy = 0;
@@ -210,7 +210,7 @@ struct Report {
         const double gamma_y = tau_y / G, step = gam.size() > 1 ? gam[1] - gam[0] : 0.0;
         if (iy < ep.size())
           fig.push_back({r.id, "γ of the first plastic output row", "%", 100 * gam[iy], 100 * gamma_y, 100 * gamma_y,
-                         100 * (gamma_y + step), "REFERENCE.md γ_y = τ_y/G, τ_y = √((κ − α_φ I₁)² − J₂,₀); one output step"});
+                         100 * (gamma_y + step), "cases/reference/README.md γ_y = τ_y/G, τ_y = √((κ − α_φ I₁)² − J₂,₀); one output step"});
         if (iy > 0 && iy < ep.size())
           fig.push_back({r.id, "τ at the last elastic output row / (G γ)", "-", tau[iy - 1] / (G * gam[iy - 1]), 1.0,
                          0.99, 1.01, "elastic up to γ_y, 1 %"});
@@ -222,7 +222,7 @@ struct Report {
     if (c.series.empty()) return;
     chart(c, group + "_tau_gamma.png",
           "Markers: gransph (shear.csv); dashed: the analytical elastic–perfectly plastic curve for the same "
-          "parameters (METHOD.md §5). The run with diffusion `dp` lies on the one without: in homogeneous shear "
+          "parameters (docs/method.md §5). The run with diffusion `dp` lies on the one without: in homogeneous shear "
           "∇²u = 0.");
     figures(fig);
   }
@@ -253,8 +253,8 @@ struct Report {
                       "particles' initial positions (as the verification test).",
                       num(r.width), num(H), num(1e3 * r.dx)));
     figures({{r.id, "max |σ_v/(ρ g d) − 1|, 0.2H ≤ d ≤ 0.8H", "-", ev, 0.0, std::nullopt, 0.05,
-              "METHOD.md §4; 5 % as tests/verification/test_column.cpp"},
-             {r.id, "max |σ_h/(K₀ ρ g d) − 1|, 0.2H ≤ d ≤ 0.8H", "-", eh, 0.0, std::nullopt, 0.05, "METHOD.md §4; 5 %"},
+              "docs/method.md §4; 5 % as tests/verification/test_column.cpp"},
+             {r.id, "max |σ_h/(K₀ ρ g d) − 1|, 0.2H ≤ d ≤ 0.8H", "-", eh, 0.0, std::nullopt, 0.05, "docs/method.md §4; 5 %"},
              {r.id, "max speed at the end", "m/s", last(r.diag, "max_speed"), 0.0, std::nullopt, 0.01,
               "at rest (elastic settlement only), as the test"}});
   }
@@ -285,7 +285,7 @@ struct Report {
         st4 += std::pow(fr.time, 4), sdt2 += med * fr.time * fr.time;
       }
       // The base gives way where it is weakest: at the bed (tan δ) or in the material just above it,
-      // whose strength in simple shear along the bed is κ + 3α_φ p (METHOD.md §5, ψ = 0), i.e. a
+      // whose strength in simple shear along the bed is κ + 3α_φ p (docs/method.md §5, ψ = 0), i.e. a
       // friction coefficient 3α_φ + κ/p with p the mean base pressure ρ g cos θ H.
       const double p_base = r.rho * r.g * std::cos(r.theta * deg) * r.height;
       const double mu_material = ref::base_shear_friction(ref::drucker_prager_alpha(r.phi),

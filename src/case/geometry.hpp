@@ -33,7 +33,7 @@ inline Bed bed_of(const Case& c) {
 
 // Collapse: a column [0, width] × [0, height] (× [z₀, z₀ + depth] in 3D, in the middle of the
 // bed's width; or a cylinder of column.radius in the middle of the bed, without walls) at rest
-// with the K₀ geostatic stress (METHOD.md §4), a bed of dummy layers under [−layers·Δx, length]
+// with the K₀ geostatic stress (docs/method.md §4), a bed of dummy layers under [−layers·Δx, length]
 // (× [0, bed.width]), a back wall (and optionally a front wall; in 3D side walls along both edges).
 // Simple shear: a block [0, width] × [0, height] (× [0, depth]) with confining stress, framed by
 // dummy layers.

@@ -12,7 +12,7 @@
 
 namespace gransph {
 
-// Which bound of METHOD.md §4 set the steps, and how close the others came (run.json
+// Which bound of docs/method.md §4 set the steps, and how close the others came (run.json
 // "time_step"); counted from the start of this process (a restarted run: since the restart).
 struct TimeStepRecord {
   long acoustic = 0, viscous = 0, force = 0, frame_time = 0;  // steps set by each (frame_time: shortened to a frame)

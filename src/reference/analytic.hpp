@@ -4,7 +4,7 @@
 // definition). Pure functions of numbers: angles in degrees, SI units, stress tension positive.
 // No dependency on the solver's classes or on rendering — only <cmath> — so the solver library,
 // the tests and the report (render/) can all include it (CMake target gransph_reference).
-// Sources: /work/shared/design/METHOD.md and REFERENCE.md; I&G = Ikari & Gotoh (2016).
+// Sources: docs/method.md and cases/reference/README.md; I&G = Ikari & Gotoh (2016).
 #include <cmath>
 
 namespace gransph::reference {
@@ -15,39 +15,39 @@ inline constexpr double degree = pi / 180.0;           // radians per degree
 // ---------------------------------------------------------------- Drucker–Prager constants
 
 // α = tan a / √(9 + 12 tan² a): the cone's slope α_φ (a = φ) and the potential's α_ψ (a = ψ).
-// METHOD.md §1 (I&G 10, 11); REFERENCE.md lists α_φ for 19.8°, 21.9°, 25°, 30°, 35°.
+// docs/method.md §1 (I&G 10, 11); cases/reference/README.md lists α_φ for 19.8°, 21.9°, 25°, 30°, 35°.
 inline double drucker_prager_alpha(double angle_deg) {
   const double t = std::tan(angle_deg * degree);
   return t / std::sqrt(9.0 + 12.0 * t * t);
 }
 
-// κ = 3c / √(9 + 12 tan² φ): the cone's cohesion term. METHOD.md §1 (I&G 10).
+// κ = 3c / √(9 + 12 tan² φ): the cone's cohesion term. docs/method.md §1 (I&G 10).
 inline double drucker_prager_kappa(double cohesion, double friction_deg) {
   const double t = std::tan(friction_deg * degree);
   return 3.0 * cohesion / std::sqrt(9.0 + 12.0 * t * t);
 }
 
 // √J₂ on the yield cone at first invariant I₁: κ − α_φ I₁ (f = √J₂ + α_φ I₁ − κ = 0,
-// METHOD.md §1). With I₁ = −3 p_mean and c = 0 this is 3α_φ p_mean.
+// docs/method.md §1). With I₁ = −3 p_mean and c = 0 this is 3α_φ p_mean.
 inline double cone_sqrt_J2(double alpha_phi, double kappa, double I1) { return kappa - alpha_phi * I1; }
 
-// ---------------------------------------------------------------- simple shear (REFERENCE.md)
+// ---------------------------------------------------------------- simple shear (cases/reference/README.md)
 
 // First invariant of the K₀ state σ_yy = −p_v, σ_xx = σ_zz = −K₀ p_v: I₁ = −p_v (1 + 2K₀).
-// REFERENCE.md, simple shear.
+// cases/reference/README.md, simple shear.
 inline double k0_state_I1(double p_v, double k0) { return -p_v * (1 + 2 * k0); }
 
-// Its J₂,₀ = (1 − K₀)² p_v² / 3. REFERENCE.md, simple shear.
+// Its J₂,₀ = (1 − K₀)² p_v² / 3. cases/reference/README.md, simple shear.
 inline double k0_state_J2(double p_v, double k0) { return std::pow((1 - k0) * p_v, 2) / 3; }
 
 // Yield stress in plane-strain simple shear (ψ = 0) from isotropic confinement p₀:
-// τ_y = κ + 3α_φ p₀. METHOD.md §5, REFERENCE.md (4804 Pa for φ = 30°, p₀ = 10 kPa).
+// τ_y = κ + 3α_φ p₀. docs/method.md §5, cases/reference/README.md (4804 Pa for φ = 30°, p₀ = 10 kPa).
 inline double simple_shear_yield_isotropic(double alpha_phi, double kappa, double p0) {
   return kappa + 3.0 * alpha_phi * p0;
 }
 
 // The same from a K₀ start: τ_y = √((κ − α_φ I₁)² − J₂,₀) with I₁, J₂,₀ of the K₀ state
-// (k0 = 1 gives the isotropic value). METHOD.md §5, REFERENCE.md (1386.8 Pa for φ = 30°,
+// (k0 = 1 gives the isotropic value). docs/method.md §5, cases/reference/README.md (1386.8 Pa for φ = 30°,
 // K₀ = 0.5, p_v = 10 kPa).
 inline double simple_shear_yield_k0(double alpha_phi, double kappa, double p_v, double k0) {
   return std::sqrt(std::pow(cone_sqrt_J2(alpha_phi, kappa, k0_state_I1(p_v, k0)), 2) - k0_state_J2(p_v, k0));
@@ -74,7 +74,7 @@ inline double rigid_block_acceleration(double g, double theta_deg, double delta_
 }
 
 // The friction coefficient of the material itself sheared along the bed under the mean normal
-// pressure p: its simple-shear strength (κ + 3α_φ p, METHOD.md §5, ψ = 0) over p, i.e. 3α_φ + κ/p.
+// pressure p: its simple-shear strength (κ + 3α_φ p, docs/method.md §5, ψ = 0) over p, i.e. 3α_φ + κ/p.
 inline double base_shear_friction(double alpha_phi, double kappa, double p) {
   return 3.0 * alpha_phi + kappa / p;
 }
@@ -88,7 +88,7 @@ inline double granular_block_acceleration(double g, double theta_deg, double phi
 // ---------------------------------------------------------------- column collapse
 
 // Rankine active wedge: the failure plane at 45° + φ/2 from the horizontal (degrees).
-// REFERENCE.md, aluminium-bar collapse (≈ 55° for φ = 19.8°).
+// cases/reference/README.md, aluminium-bar collapse (≈ 55° for φ = 19.8°).
 inline double rankine_active_angle(double phi_deg) { return 45 + phi_deg / 2; }
 
 }  // namespace gransph::reference

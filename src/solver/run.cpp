@@ -43,7 +43,7 @@ SimulationError step_collapsed(const Solver<Dim>& solver, double dt) {
       solver.time(), solver.steps() + 1, dt, p.n_material ? p.id[worst] : -1, amax, umax));
 }
 
-// Which bound set this step (METHOD.md §4), for run.json.
+// Which bound set this step (docs/method.md §4), for run.json.
 void tally(TimeStepRecord& t, const StepLimits& l, double dt) {
   if (dt < l.dt()) ++t.frame_time;
   else if (l.acoustic <= std::min(l.viscous, l.force)) ++t.acoustic;

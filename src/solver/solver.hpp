@@ -1,5 +1,5 @@
 #pragma once
-// The SPH time step (METHOD.md §2–4) in 2D (plane strain) or 3D: a short script of phases, each a
+// The SPH time step (docs/method.md §2–4) in 2D (plane strain) or 3D: a short script of phases, each a
 // public member that can be called (and tested) on its own:
 //   kick–drift → neighbours → wall velocity → stress → wall stress → momentum → kick.
 // Prescribed-motion cases (simple shear) have their own driver: drift → neighbours → prescribed
@@ -28,7 +28,7 @@ struct SolverState {
   long steps = 0;
 };
 
-// The three bounds of METHOD.md §4 for the current state [s] (+∞ where a bound does not apply):
+// The three bounds of docs/method.md §4 for the current state [s] (+∞ where a bound does not apply):
 // acoustic C_cfl h/(c_p + |u|max), viscous C_visc ρ₀h²/η_max, force C_f √(h/|a|max).
 struct StepLimits {
   double acoustic, viscous, force;
@@ -69,7 +69,7 @@ class Solver {
   void boundary_stress();            // dummy stresses from the material
   void accelerations();              // momentum: ∇·σ/ρ, the diffusive term, the bed friction, g
   void kick(double dt);              // u += ½Δt a
-  // Largest stable step for the current state (METHOD.md §4): the smallest of step_limits().
+  // Largest stable step for the current state (docs/method.md §4): the smallest of step_limits().
   double stable_dt() const { return step_limits().dt(); }
   StepLimits step_limits() const;
   // After step(): the next step's limits and the largest `signal` over the ranks, and any error a

@@ -1,5 +1,5 @@
 #pragma once
-// Neighbour search (METHOD.md §2) as a Verlet list over a cell-linked list, in 2D or 3D.
+// Neighbour search (docs/method.md §2) as a Verlet list over a cell-linked list, in 2D or 3D.
 //
 // A build sorts the particles into cells of the search radius 2h + skin and lists, for each
 // particle, every candidate within that radius, in ascending index. Each step `update` then

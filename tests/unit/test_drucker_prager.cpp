@@ -21,8 +21,8 @@ Tensor3 random_stress(std::mt19937& rng, double scale) {
 }
 }  // namespace
 
-TEST_CASE("Drucker–Prager parameters match REFERENCE.md", "[material]") {
-  // α_φ against REFERENCE.md's table, and the model's α and κ being the reference ones: test_reference.cpp.
+TEST_CASE("Drucker–Prager parameters match cases/reference/README.md", "[material]") {
+  // α_φ against cases/reference/README.md's table, and the model's α and κ being the reference ones: test_reference.cpp.
   const auto m = DruckerPrager::from_parameters(5.84e6, 0.3, 30.0, 0.0, 0.0);
   CHECK(m.G == Approx(2.246e6).epsilon(1e-3));
   CHECK(m.K == Approx(5.84e6 / (3 * (1 - 0.6))).epsilon(1e-12));

@@ -1,5 +1,5 @@
 // The analytic reference values (src/reference/analytic.hpp) against the numbers written down in
-// /work/shared/design/REFERENCE.md and in the case files' comments, so that a slip in a formula
+// cases/reference/README.md and in the case files' comments, so that a slip in a formula
 // the tests and the report both rely on shows here rather than as a shifted band.
 #include <catch2/catch.hpp>
 
@@ -12,8 +12,8 @@
 using namespace gransph;
 namespace ref = gransph::reference;
 
-TEST_CASE("α_φ and κ match REFERENCE.md and the block's case file", "[reference]") {
-  // REFERENCE.md: α_φ for the friction angles in use.
+TEST_CASE("α_φ and κ match cases/reference/README.md and the block's case file", "[reference]") {
+  // cases/reference/README.md: α_φ for the friction angles in use.
   CHECK(ref::drucker_prager_alpha(19.8) == Approx(0.11081).margin(1e-5));
   CHECK(ref::drucker_prager_alpha(21.9) == Approx(0.12154).margin(1e-5));
   CHECK(ref::drucker_prager_alpha(25.0) == Approx(0.13686).margin(1e-5));
@@ -31,7 +31,7 @@ TEST_CASE("α_φ and κ match REFERENCE.md and the block's case file", "[referen
   CHECK(alpha_of_angle(30.0) == ref::drucker_prager_alpha(30.0));
 }
 
-TEST_CASE("simple-shear yield stresses match REFERENCE.md", "[reference]") {
+TEST_CASE("simple-shear yield stresses match cases/reference/README.md", "[reference]") {
   const double G = 5.84e6 / (2 * 1.3), p = 1e4;  // 2.246 MPa
   const double a30 = ref::drucker_prager_alpha(30.0), a198 = ref::drucker_prager_alpha(19.8);
   // Isotropic confinement p₀ = 10 kPa: τ_y = 3α_φ p₀ and γ_y = τ_y/G.
@@ -44,7 +44,7 @@ TEST_CASE("simple-shear yield stresses match REFERENCE.md", "[reference]") {
   CHECK(ref::k0_state_J2(p, 0.5) == Approx(25e6 / 3));
   CHECK(ref::simple_shear_yield_k0(a30, 0.0, p, 0.5) == Approx(1386.8).epsilon(1e-4));
   CHECK(ref::simple_shear_yield_k0(a30, 0.0, p, 0.5) / G == Approx(6.17e-4).epsilon(1e-3));
-  // K₀ = 1 is the isotropic state, with or without cohesion (τ_y = κ + 3α_φ p₀, METHOD.md §5).
+  // K₀ = 1 is the isotropic state, with or without cohesion (τ_y = κ + 3α_φ p₀, docs/method.md §5).
   for (double kappa : {0.0, 440.0}) {
     CHECK(ref::simple_shear_yield_k0(a30, kappa, p, 1.0) ==
           Approx(ref::simple_shear_yield_isotropic(a30, kappa, p)).epsilon(1e-12));
@@ -73,7 +73,7 @@ TEST_CASE("sliding blocks match the case files' comments", "[reference]") {
 }
 
 TEST_CASE("the Rankine active wedge is at 45° + φ/2", "[reference]") {
-  // REFERENCE.md: ≈ 55° for the Bui column's φ = 19.8°.
+  // cases/reference/README.md: ≈ 55° for the Bui column's φ = 19.8°.
   CHECK(ref::rankine_active_angle(19.8) == Approx(54.9));
   CHECK(ref::rankine_active_angle(30.0) == 60.0);
 }

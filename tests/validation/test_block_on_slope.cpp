@@ -128,7 +128,7 @@ TEST_CASE("a cohesionless block on a bed steeper than its friction angle slides 
   }
   const double a = 2.0 * sdt2 / st4;
   // The base gives way in the material, not at the bed: its strength in simple shear along the
-  // bed is 3α_φ p (METHOD.md §5, ψ = 0; 0.411 for φ = 25° < tan δ = 0.466), so
+  // bed is 3α_φ p (docs/method.md §5, ψ = 0; 0.411 for φ = 25° < tan δ = 0.466), so
   // a = g (sin θ − 3α_φ cos θ) = 2.33 m/s². With the default η_max the flowing base carries that
   // strength (cases/README.md); without the diffusive term it carries 25 % less (a ≈ 3.1 m/s²,
   // outside the band). ±10 %: the block also spreads and its free faces slump.

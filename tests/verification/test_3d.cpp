@@ -81,7 +81,7 @@ TEST_CASE("3D kernels have unit mass and the 3D lattice of a case is what the ke
 TEST_CASE("3D simple shear, isotropic confinement: the bilinear τ(γ) of plane strain within 1 %",
           "[verification][3d][shear]") {
   // The homogeneous field u = (γ̇ y, 0, 0) is plane strain whatever the block's depth, so the 3D
-  // block must follow the same analytical curve as the 2D one (METHOD.md §5, REFERENCE.md).
+  // block must follow the same analytical curve as the 2D one (docs/method.md §5, cases/reference/README.md).
   const Case c = load_case(cases + "simple_shear.toml", {{"case.dimension", "3"}, {"column.depth", "0.01"}});
   const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, c.friction_angle, 0.0, 0.0);
   const double tau_y = reference::simple_shear_yield_isotropic(m.alpha_phi, m.kappa, c.shear_pressure);

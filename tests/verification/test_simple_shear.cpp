@@ -1,5 +1,5 @@
 // Simple shear of a homogeneous Drucker–Prager block against the analytical elastic–perfectly
-// plastic curve (METHOD.md §5, REFERENCE.md): τ = Gγ up to τ_y, then a plateau, within 1 %.
+// plastic curve (docs/method.md §5, cases/reference/README.md): τ = Gγ up to τ_y, then a plateau, within 1 %.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -32,7 +32,7 @@ void shear(const Case& c, F&& check) {
 
 TEST_CASE("simple shear, isotropic confinement: bilinear τ(γ) within 1 %", "[verification][shear]") {
   struct Row { double phi, tau_y; };
-  for (auto [phi, tau_y] : {Row{30.0, 4804.0}, Row{19.8, 3324.0}}) {  // REFERENCE.md
+  for (auto [phi, tau_y] : {Row{30.0, 4804.0}, Row{19.8, 3324.0}}) {  // cases/reference/README.md
     const Case c = shear_case(phi, 1.0);
     const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, phi, 0.0, 0.0);
     REQUIRE(m.G == Approx(2.246e6).epsilon(1e-3));
@@ -54,7 +54,7 @@ TEST_CASE("simple shear from a K0 state yields at τ_y = √((κ − α_φ I₁)
   const Case c = shear_case(30.0, 0.5);
   const auto m = DruckerPrager::from_parameters(c.youngs_modulus, c.poisson_ratio, 30.0, 0.0, 0.0);
   const double tau_y = reference::simple_shear_yield_k0(m.alpha_phi, m.kappa, c.shear_pressure, 0.5);
-  REQUIRE(tau_y == Approx(1386.8).epsilon(1e-3));  // REFERENCE.md
+  REQUIRE(tau_y == Approx(1386.8).epsilon(1e-3));  // cases/reference/README.md
   const double gamma_y = tau_y / m.G;
   shear(c, [&](double gamma, const ShearDiagnostics& d) {
     INFO("gamma " << gamma << " tau " << d.shear_stress);
