@@ -188,8 +188,12 @@ const std::vector<Spec>& schema() {
        "at most this many stress sub-steps per step; 1: one explicit stress update per step (Bui et al. 2008)"},
       {"numerics", "gravity", &Case::gravity, 9.81, "m/s^2", 0.0, 100.0, false, false, {},
        "gravitational acceleration (vertical in the world frame)"},
-      {"numerics", "av_alpha", &Case::av_alpha, 0.1, "", 0.0, 10.0, false, false, {},
-       "Monaghan α (diffusion = artificial_viscosity)"},
+      {"numerics", "av_alpha", &Case::av_alpha, Computed{"the model's: 0.1 for drucker_prager, 0.02 for mu_i"}, "", 0.0,
+       10.0, false, false, {}, "Monaghan α (diffusion = artificial_viscosity)"},
+      {"numerics", "av_pairs", &Case::av_pairs, Computed{"the model's: approaching for drucker_prager, all for mu_i"}, "",
+       -inf, inf, false, false, {"approaching", "all"},
+       "the pairs the artificial viscosity acts on: approaching (Monaghan 1992: it resists compression only) or all (a "
+       "bulk viscosity that resists separation as well, so that a material without tension is not dilated by it)"},
       {"numerics", "av_beta", &Case::av_beta, 0.0, "", 0.0, 10.0, false, false, {},
        "Monaghan β (diffusion = artificial_viscosity)"},
       {"numerics", "contact_threshold", &Case::contact_threshold,
@@ -601,6 +605,10 @@ class Loader {
       c.pressure = Material::defaults_of(c.material_model).pressure;
     } else if (key == "numerics.diffusion") {
       c.diffusion = Material::defaults_of(c.material_model).diffusion;
+    } else if (key == "numerics.av_alpha") {
+      c.av_alpha = Material::defaults_of(c.material_model).av_alpha;
+    } else if (key == "numerics.av_pairs") {
+      c.av_pairs = Material::defaults_of(c.material_model).av_pairs;
     } else if (key == "material.critical_density") {
       c.critical_density = c.density;
     } else if (key == "numerics.density") {

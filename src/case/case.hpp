@@ -66,6 +66,7 @@ struct Case {
   double substep_increment;  // Λ_max of the stress sub-steps
   int max_substeps;
   double av_alpha, av_beta, contact_threshold;
+  std::string av_pairs;  // the artificial viscosity on "approaching" pairs (Monaghan) or on "all"
   double stress_diffusion;  // ζ of the stress diffusion (Feng et al. 2021)
   double density_diffusion;  // δ of the δ-SPH density diffusion (Molteni & Colagrossi 2009)
   int reorder_interval;

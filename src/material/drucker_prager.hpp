@@ -17,6 +17,8 @@ struct DruckerPrager {
   // The defaults of a case that names this model (the paper's: the rate pressure, the I&G η).
   static constexpr const char* default_pressure = "rate";
   static constexpr const char* default_diffusion = "dp";
+  static constexpr const char* default_av_pairs = "approaching";  // Monaghan's, as an option
+  static constexpr double default_av_alpha = 0.1;
   double youngs_modulus, poisson_ratio;
   double lambda_e, G, K;      // Lamé constants and bulk modulus (I&G 6)
   double alpha_phi, alpha_psi;  // yield and potential slopes (I&G 10, 11)

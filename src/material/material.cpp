@@ -26,7 +26,7 @@ Material::Defaults defaults_named(const std::string& name) {
     throw Error("internal: no material model \"" + name + "\"");
   } else {
     using M = std::variant_alternative_t<I, Models>;
-    if (name == M::name) return {M::default_pressure, M::default_diffusion};
+    if (name == M::name) return {M::default_pressure, M::default_diffusion, M::default_av_pairs, M::default_av_alpha};
     return defaults_named<I + 1>(name);
   }
 }

@@ -2,7 +2,8 @@
 // The material seam (docs/method.md §1, §6): everything the solver, the wall contact, the diffusive
 // term, the diagnostics and the output ask of a constitutive model. A model is a value type with
 //   static constexpr const char* name                  its material.model value
-//   static constexpr const char* default_pressure, default_diffusion   a case's defaults for it
+//   static constexpr default_pressure, default_diffusion, default_av_pairs, default_av_alpha: a case's
+//                                                      defaults of those keys for it
 //   static Model from_case(const Case&)                its keys read and checked (errors name them)
 //   StressUpdate update<Dim>(σ, ρ, ε̇, ω, Δt, substeps, extra_rate) const   one particle's stress step
 //   double yield_stress(σ) const                       the strength the diffusive term's η uses (I&G 15)
@@ -36,7 +37,8 @@ class Material {
   static std::vector<std::string> names();
   // The model's defaults of material.pressure and numerics.diffusion (the name must be registered).
   struct Defaults {
-    std::string pressure, diffusion;
+    std::string pressure, diffusion, av_pairs;
+    double av_alpha;
   };
   static Defaults defaults_of(const std::string& model);
   // A model built by hand (tests).

@@ -19,7 +19,12 @@ struct Case;
 struct MuI {
   static constexpr const char* name = "mu_i";
   static constexpr const char* default_pressure = "state";
-  static constexpr const char* default_diffusion = "artificial_viscosity";  // the numerical dissipation alone
+  // The numerical dissipation alone: a weak artificial viscosity on all pairs (docs/method.md §6.3:
+  // on approaching pairs only, it resists compression and not dilation, and the grain gas it leaves
+  // runs the flow out).
+  static constexpr const char* default_diffusion = "artificial_viscosity";
+  static constexpr const char* default_av_pairs = "all";
+  static constexpr double default_av_alpha = 0.02;
 
   double G = 0, K = 0;                 // shear and bulk moduli (I&G 6)
   double mu_s = 0, mu_2 = 0;           // static and limiting friction coefficients

@@ -185,7 +185,7 @@ template <int Dim>
 void Solver<Dim>::kick_drift(double dt) {
   {
     Stopwatch sw{timers_.integration};
-    // Kick (half) and drift (METHOD.md §4: kick–drift–kick leapfrog)
+    // Kick (half) and drift (docs/method.md §4: kick–drift–kick leapfrog)
     const std::size_t n = p_.n_material;
     const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for
@@ -337,11 +337,13 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt, const Model& material)
   const bool moving_walls = case_data_.setup_kind == Setup::simple_shear;
   const double zeta_hc = case_data_.stress_diffusion * h_ * c_p_, eps = 0.01 * h_ * h_;
   // δ-SPH density diffusion δ h c_p ∇²(ρ − ρ_static) (Molteni & Colagrossi 2009, docs/method.md §6.1):
-  // the geostatic difference of the state pressure's density, ρ_c (1 + 2K₀)/3 ρ₀ (g·x_ab)/K (the mean
+  // the geostatic difference of the state pressure's density, ρ_c (1 + 2K₀)/3 ρ₀ g_n y_ab/K (the mean
   // stress of σ_v = ρ₀ g depth with σ_h = σ_zz = K₀ σ_v), is removed, so the geostatic state is left alone.
   const double delta_hc = case_data_.density_diffusion * h_ * c_p_;
+  // The geostatic state varies with the depth normal to the bed (y of the computational frame) only.
   const double static_drho =
       case_data_.critical_density * rho0_ * (1.0 + 2.0 * case_data_.k0) / (3.0 * material.bulk_modulus());
+  const double g_normal = gravity_[1];
   const Substeps substeps{case_data_.substep_increment, case_data_.max_substeps};
   const auto& volume = volume_;
   auto& sigma_new = sigma_new_;
@@ -381,7 +383,7 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt, const Model& material)
         drho -= p_.mass[b] * (!wall || moving_walls ? du : V(-ua)).dot(gradW);
         if (!wall && delta_hc > 0.0) {
           const double r2 = x_ab.squaredNorm();
-          const double d = p_.rho[a] - p_.rho[b] - static_drho * gravity_.dot(x_ab);
+          const double d = p_.rho[a] - p_.rho[b] - static_drho * g_normal * x_ab[1];
           drho += delta_hc * 2.0 * V_b * F * r2 / (r2 + eps) * d;
         }
       }
@@ -576,6 +578,7 @@ void Solver<Dim>::momentum() {
   const std::size_t n = p_.n_material;
   const double eps = 0.01 * h_ * h_;
   const double av_alpha = case_data_.av_alpha, av_beta = case_data_.av_beta;
+  const bool av_all_pairs = case_data_.av_pairs == "all";
   // The side walls of a quasi-2D channel (docs/method.md §6.4): Coulomb friction tan δ_w 2|σ_zz|/W per
   // unit volume against the velocity, at most what stops the particle within the step.
   const bool channel = Dim == 2 && case_data_.channel_width > 0.0 && last_stress_dt_ > 0.0;
@@ -607,7 +610,7 @@ void Solver<Dim>::momentum() {
         f += (volume[b] * (eta_a + eta_b) * inv_rho_a * F * r2 / (r2 + eps)) * u_ab;
       } else if constexpr (Artificial) {
         const double ux = u_ab.dot(x_ab);
-        if (ux < 0.0) {
+        if (ux < 0.0 || av_all_pairs) {
           const double mu = h_ * ux / (r2 + eps);
           const double Pi = (-av_alpha * c_p_ * mu + av_beta * mu * mu) / (0.5 * (rho_a + p_.rho[b]));
           f -= m_b * Pi * gradW;
