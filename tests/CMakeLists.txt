@@ -43,4 +43,10 @@ if(GRANSPH_MPI AND MPIEXEC_EXECUTABLE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh $<TARGET_FILE:gransph> ${PROJECT_SOURCE_DIR}
                    ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:frame_compare> ${png_near})
   set_tests_properties(mpi_bit_identical PROPERTIES LABELS "mpi" TIMEOUT 300)
+  # Faults on 3 ranks (a rank killed, a rank that cannot write, the disk full, SIGINT to mpirun):
+  # every rank stops, one message, what is kept named and whole (about 25 s; the disk full needs root).
+  add_test(NAME mpi_faults
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/faults_test.sh $<TARGET_FILE:gransph> ${PROJECT_SOURCE_DIR}
+                   ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi_faults PROPERTIES LABELS "mpi;mpi_faults" TIMEOUT 300)
 endif()

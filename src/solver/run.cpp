@@ -63,19 +63,30 @@ void tally_density(TimeStepRecord& t, const Particles<Dim>& p, double rho0) {
   }
 }
 
-// What a failed run leaves to look at: the last good frame and the newest checkpoint.
-template <int Dim>
-std::string kept_after_failure(const fs::path& dir, const FrameOutput<Dim>& output, const RunResult& result) {
-  std::string kept = "; kept: ";
-  if (!output.pvd().frames().empty()) {  // (rank 0's: the other ranks list no frames)
-    const auto& last = output.pvd().frames().back();
-    kept += fmt::format("the last good frame {} (t = {:.6g} s)", last.second, last.first);
+// What a run has left to look at so far: its last good frame (the file, relative to the output
+// folder, as the pvd lists it) and its newest checkpoint. Every rank keeps it (each knows what the
+// collective writes achieved), so whichever rank fails, or rank 0 when a signal arrives, names them.
+struct Kept {
+  std::string frame;
+  double frame_time = 0;
+  fs::path checkpoint;
+  double checkpoint_time = 0;
+  // "kept: the last good frame F (t = …) and the checkpoint C (t = …)" ("" when nothing is yet).
+  std::string note(const fs::path& dir) const {
+    if (frame.empty() && checkpoint.empty()) return "";
+    std::string kept = "kept: ";
+    if (!frame.empty()) kept += fmt::format("the last good frame {} (t = {:.6g} s)", frame, frame_time);
+    if (!checkpoint.empty())
+      kept += fmt::format("{}the checkpoint {} (t = {:.6g} s)", frame.empty() ? "" : " and ",
+                          (dir / checkpoint.filename()).string(), checkpoint_time);
+    return kept;
   }
-  if (!result.checkpoint.empty())
-    kept += fmt::format(" and the checkpoint {} (t = {:.6g} s)", (dir / result.checkpoint.filename()).string(),
-                        result.checkpoint_time);
-  return kept;
-}
+  // `message`, then "; " and the note if there is one.
+  std::string after(const std::string& message, const fs::path& dir) const {
+    const std::string n = note(dir);
+    return n.empty() ? message : message + "; " + n;
+  }
+};
 
 template <int Dim>
 Checkpoint<Dim> checkpoint_of(const Solver<Dim>& solver, const Particles<Dim>& all, const Schedule& schedule,
@@ -279,7 +290,9 @@ RunResult run(const Case& c, const RunOptions& options) {
   std::optional<RestartPoint<Dim>> restart = open_output<Dim>(c, options, dir, comm);
   // As the run starts, before the solver is built, so that a failed or interrupted run has it too;
   // a restart keeps it as it is (the user may have edited it). Rank 0 alone writes files.
-  if (root && (!restart || !fs::exists(paraview_script_path(dir, c.name)))) write_paraview_script(c, dir);
+  on_all_ranks(comm, [&] {
+    if (root && (!restart || !fs::exists(paraview_script_path(dir, c.name)))) write_paraview_script(c, dir);
+  });
   const WallClock wall(restart ? restart->ck.wall_seconds : 0.0);
 
   Solver<Dim> solver(c);
@@ -288,13 +301,24 @@ RunResult run(const Case& c, const RunOptions& options) {
   result.boundary_particles = initial.n_boundary();
   FrameOutput<Dim> output(c, dir, initial, solver.kernel(), solver.material());
   const int restarts = restart ? continue_from(*restart, solver, output, result) : 0;
+  Kept kept;
+  if (restart) {
+    if (!restart->ck.pvd_frames.empty())
+      kept.frame = restart->ck.pvd_frames.back().second, kept.frame_time = restart->ck.pvd_frames.back().first;
+    kept.checkpoint = result.checkpoint, kept.checkpoint_time = result.checkpoint_time;
+  }
+  // The signal handlers' note follows it (solver/interrupts.hpp).
+  auto publish = [&] { Interrupts::set_kept_note(kept.note(dir)); };
   Schedule schedule(schedule_settings(c), solver.time(), restart ? restart->ck.next_frame : 1,
                     restart ? restart->ck.rest_since : -1.0);
   CheckpointSlots slots(dir, restart ? 1 - restart->slot : 0);
   const std::uint64_t hash = case_hash(c);
 
+  // Rank 0 writes run.json; a failure of it stops every rank (AllRanksError), as any other file's.
   auto record = [&](const std::string& status) {
-    if (root) write_run_record(dir, c, record_of(status, result, solver, output, restarts, options.command_line));
+    on_all_ranks(comm, [&] {
+      if (root) write_run_record(dir, c, record_of(status, result, solver, output, restarts, options.command_line));
+    });
   };
   // Serially one file; on several ranks each rank's piece, then (all pieces written) rank 0's manifest.
   auto checkpoint = [&](bool finished) {
@@ -314,6 +338,8 @@ RunResult run(const Case& c, const RunOptions& options) {
       else result.checkpoint = root ? slots.write_manifest(ck, pieces) : slots.skip();
     });
     result.checkpoint_time = ck.time;
+    kept.checkpoint = result.checkpoint, kept.checkpoint_time = ck.time;
+    publish();
   };
   auto finish = [&](const std::string& status) {
     summarise(result, status, solver, output, wall());
@@ -322,14 +348,24 @@ RunResult run(const Case& c, const RunOptions& options) {
       result.rank_phase_seconds = comm.each(solver.timers().total());
     }
     const Particles<Dim>& all = solver.all_particles();
-    if (root) output.write_deposit_profile(all, solver.kernel());
+    on_all_ranks(comm, [&] {
+      if (root) output.write_deposit_profile(all, solver.kernel());
+    });
     record(status);
   };
   // A frame: serially one VTU; on several ranks write_frame_over_ranks (the simple shear's block
   // averages still from the particles gathered on rank 0). Returns the bulk's largest speed (every rank).
+  auto frame_written = [&] {
+    kept.frame = fmt::format("frames/{}_{:06d}.{}", c.name, output.frames() - 1, comm.parallel() ? "pvtu" : "vtu");
+    kept.frame_time = solver.time();
+    publish();
+  };
   auto write_frame = [&](bool tally) {
-    if (comm.parallel() && c.setup_kind != Setup::simple_shear)
-      return write_frame_over_ranks(comm, solver, output, result.time_step, tally, c.density);
+    if (comm.parallel() && c.setup_kind != Setup::simple_shear) {
+      const double bulk_max_speed = write_frame_over_ranks(comm, solver, output, result.time_step, tally, c.density);
+      frame_written();
+      return bulk_max_speed;
+    }
     const Particles<Dim>& all = solver.all_particles();
     if (comm.parallel())
       on_all_ranks(comm, [&] { output.write_piece(solver.slabs()->owned(solver.particles()), solver.time(), comm.rank()); });
@@ -340,13 +376,15 @@ RunResult run(const Case& c, const RunOptions& options) {
       bulk_max_speed = output.write(all, solver.time(), comm.parallel() ? comm.size() : 0).bulk_max_speed;
     });
     comm.broadcast(bulk_max_speed);
+    frame_written();
     return bulk_max_speed;
   };
   auto progress = [&](bool finished) {
     if (root && options.on_progress) options.on_progress({solver.time(), c.end_time, wall(), solver.steps(), finished});
   };
 
-  const Interrupts interrupts(options.handle_signals, options.interrupt_after_steps);
+  const Interrupts interrupts(options.handle_signals, options.interrupt_after_steps, root);
+  publish();
   try {
     record("running");
     if (restart) {
@@ -392,17 +430,27 @@ RunResult run(const Case& c, const RunOptions& options) {
     progress(true);
     finish("completed");
   } catch (const SimulationError& e) {
-    // The failed state is not checkpointed: the newest checkpoint is the last good state.
+    // Raised on every rank together (Solver::agree). The failed state is not checkpointed: the
+    // newest checkpoint is the last good state.
     progress(true);
     result.stop_reason = e.what();
     write_after_failure([&] { finish(std::string("failed: ") + e.what()); }, options.on_warning);
-    throw SimulationError(e.what() + kept_after_failure(dir, output, result));
-  } catch (const Error& e) {
-    // An output failure (disk full, folder gone): say so in run.json if that can still be written.
+    throw SimulationError(kept.after(e.what(), dir));
+  } catch (const AllRanksError& e) {
+    // An output failure every rank met together (disk full, folder gone, a file one rank cannot
+    // write): say so in run.json if that can still be written, then name what is kept.
     progress(true);
     result.stop_reason = e.what();
     write_after_failure([&] { record(std::string("failed: ") + e.what()); }, {});
-    throw;
+    throw AllRanksError(kept.after(e.what(), dir));
+  } catch (const Error& e) {
+    // Serially as above. Under MPI an error of this rank alone (no collective call may follow: the
+    // other ranks wait for this one elsewhere): it names what is kept, and the caller stops all ranks.
+    progress(true);
+    result.stop_reason = e.what();
+    if (!comm.parallel()) write_after_failure([&] { record(std::string("failed: ") + e.what()); }, {});
+    if (kept.note(dir).empty()) throw;
+    throw Error(kept.after(e.what(), dir));
   }
   return result;
 }
