@@ -47,7 +47,7 @@ Vec<Dim> in_plane(const Bed::P& d) {
 }  // namespace
 
 template <int Dim>
-Particles<Dim> build_particles(const Case& c, const Bed& bed, Domain& domain) {
+Particles<Dim> build_particles(const Case& c, const Bed& bed, Domain& domain, Particles<Dim> p) {
   using V = Vec<Dim>;
   const double dx = c.particle_spacing;
   const double m = c.density * std::pow(dx, Dim);
@@ -59,7 +59,6 @@ Particles<Dim> build_particles(const Case& c, const Bed& bed, Domain& domain) {
   const int nd = Dim == 3 ? static_cast<int>(std::lround(c.depth / dx)) : 1;
   const int k0 = (nb - nd) / 2;
   const int kz = Dim == 3 ? 1 : 0;  // 0 in 2D: the k loops below run once
-  Particles<Dim> p;
   const Tensor3 zero = Tensor3::Zero();
 
   if (c.setup_kind == Setup::simple_shear) {
@@ -185,7 +184,7 @@ Particles<Dim> build_particles(const Case& c, const Bed& bed, Domain& domain) {
   return p;
 }
 
-template Particles<2> build_particles<2>(const Case&, const Bed&, Domain&);
-template Particles<3> build_particles<3>(const Case&, const Bed&, Domain&);
+template Particles<2> build_particles<2>(const Case&, const Bed&, Domain&, Particles<2>);
+template Particles<3> build_particles<3>(const Case&, const Bed&, Domain&, Particles<3>);
 
 }  // namespace gransph

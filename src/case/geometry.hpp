@@ -36,9 +36,10 @@ inline Bed bed_of(const Case& c) {
 // with the K₀ geostatic stress (docs/method.md §4), a bed of dummy layers under [−layers·Δx, length]
 // (× [0, bed.width]), a back wall (and optionally a front wall; in 3D side walls along both edges).
 // Simple shear: a block [0, width] × [0, height] (× [0, depth]) with confining stress, framed by
-// dummy layers.
+// dummy layers. Every particle goes through p.add in the serial order: `p` (empty) may carry a
+// `keep` filter, so that a rank stores only its share (Particles::keep, parallel/slabs.hpp).
 template <int Dim>
-Particles<Dim> build_particles(const Case& c, const Bed& bed, Domain& domain);
+Particles<Dim> build_particles(const Case& c, const Bed& bed, Domain& domain, Particles<Dim> p = {});
 
 // A cylinder's axis (s, z) on the bed: the middle of it.
 inline std::pair<double, double> cylinder_axis(const Case& c) {

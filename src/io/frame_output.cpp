@@ -31,6 +31,12 @@ FrontGeometry front_geometry_of(const Case& c, int dim) {
 template <int Dim>
 FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Particles<Dim>& initial, const Kernel& W,
                               const Material& material)
+    : FrameOutput(c, dir, W, material) {
+  initial_front_ = front_position(initial, bed_, dx_, gap_, front_geometry_);
+}
+
+template <int Dim>
+FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Kernel& W, const Material& material)
     : dir_(dir),
       name_(c.name),
       dx_(c.particle_spacing),
@@ -39,7 +45,7 @@ FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Particle
       shear_rate_(c.shear_rate),
       simple_shear_(c.setup_kind == Setup::simple_shear),
       front_geometry_(front_geometry_of(c, Dim)),
-      initial_front_(front_position(initial, bed_, dx_, gap_, front_geometry_)),
+      initial_front_(0.0),
       // Flowing: faster than twice the speed the case calls rest, so that particles jittering
       // about rest do not count and the flowing set empties as the run comes to rest.
       stress_free_(stress_free_test(material, 2.0 * c.rest_speed)),

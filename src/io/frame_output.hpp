@@ -26,6 +26,10 @@ class FrameOutput {
   // `initial` are the case's initial particles: the front is measured from where they start.
   FrameOutput(const Case& c, const std::filesystem::path& dir, const Particles<Dim>& initial, const Kernel& W,
               const Material& material);
+  // On several ranks, no rank holding every particle: the initial front is set from the bulk of
+  // every rank's runs (bulk_runs, bulk_of below) before the first frame.
+  FrameOutput(const Case& c, const std::filesystem::path& dir, const Kernel& W, const Material& material);
+  void set_initial_front(const BulkExtent& bulk) { initial_front_ = bulk.end + 0.5 * dx_; }
 
   // Continues the frames and tables of a checkpoint.
   void continue_from(const Checkpoint<Dim>& ck);

@@ -51,7 +51,10 @@ void write_run_record(const std::filesystem::path& dir, const Case& c, const Run
     j["mpi"] = {{"ranks", r.ranks},
                 {"rebalances", r.rebalances},
                 {"phase_seconds", r.rank_phase_seconds},
-                {"communication_seconds", r.rank_communication_seconds}};
+                {"communication_seconds", r.rank_communication_seconds},
+                {"peak_rss_bytes", r.rank_peak_rss_bytes},
+                {"particles", r.rank_particles},
+                {"ghosts", r.rank_ghosts}};
   j["git_revision"] = git_revision();
   j["frames"] = r.frames;
   j["frame_of_reference"] = "world: x horizontal, y vertical up; the bed is inclined by bed.inclination";

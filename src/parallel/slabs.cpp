@@ -5,8 +5,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <type_traits>
+
+#include <fmt/format.h>
 
 #include "core/error.hpp"
 
@@ -132,6 +135,68 @@ void Slabs<Dim>::distribute(Particles<Dim>& p) {
   std::vector<Bytes> owned(1);
   for (std::size_t i = 0; i < p.size(); ++i)
     if (owner(p.x[i][0]) == comm_.rank()) pack(p, i, owned[0]);
+  settle(p, owned);
+}
+
+template <int Dim>
+void Slabs<Dim>::distribute_built(Particles<Dim>& p, const std::function<Particles<Dim>(Particles<Dim>)>& build,
+                                  double cell, double margin) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const int ranks = comm_.size(), me = comm_.rank();
+  // The survey: how many particles of each kind at each x (a lattice has few distinct x), the box.
+  std::map<double, long> at_x[2];  // material, boundary
+  V lo = V::Constant(inf), hi = -lo;
+  Particles<Dim> survey;
+  survey.keep = [&](const V& x, Kind kind) {
+    lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+    ++at_x[kind == Kind::material ? 0 : 1][x[0]];
+    return false;
+  };
+  const std::int64_t n_all = build(std::move(survey)).offered;
+  // The edges as distribute() cuts them: the (n r / ranks)-th smallest x of the material (of all
+  // particles, if there is none), counting from 0.
+  std::map<double, long> all;
+  if (at_x[0].empty())
+    for (const auto& [x, k] : at_x[1]) all[x] += k;
+  const std::map<double, long>& xs = at_x[0].empty() ? all : at_x[0];
+  std::size_t n = 0;
+  for (const auto& [x, k] : xs) n += static_cast<std::size_t>(k);
+  edges_.assign(ranks + 1, 0.0);
+  edges_.front() = -inf, edges_.back() = inf;
+  auto next = xs.begin();
+  std::size_t below = 0;  // of the x before `next`
+  for (int r = 1; r < ranks && n > 0; ++r) {
+    const std::size_t k = n * r / ranks;
+    while (below + static_cast<std::size_t>(next->second) <= k) below += static_cast<std::size_t>(next->second), ++next;
+    edges_[r] = next->first;
+  }
+  // The serial sort's grid (NeighbourList::sort_cells): cells of `cell` from the box's low corner.
+  std::array<std::size_t, Dim> cells{};
+  double n_cells = 1;
+  for (int k = 0; k < Dim; ++k) {
+    cells[k] = n_all > 0 ? static_cast<std::size_t>((hi[k] - lo[k]) / cell) + 1 : 1;
+    n_cells *= static_cast<double>(cells[k]);
+  }
+  if (!(n_cells < 4294967296.0) || n_all >= (std::int64_t{1} << 32))
+    throw Error(fmt::format("the set-up in shares numbers cells and particles in 32 bits: {} particles, {:.0f} cells",
+                            n_all, n_cells));
+  // This rank's particles, and those within the margin.
+  const double from = edges_[me] - margin, to = edges_[me + 1] + margin;
+  Particles<Dim> mine;
+  mine.keep = [&](const V& x, Kind) { return x[0] >= from && x[0] < to; };
+  mine = build(std::move(mine));
+  mine.keep = nullptr;
+  key_.resize(mine.size());
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    std::uint64_t c = 0;
+    for (int k = Dim - 1; k >= 0; --k) c = c * cells[k] + static_cast<std::size_t>((mine.x[i][k] - lo[k]) / cell);
+    key_[i] = (c << 32) | static_cast<std::uint64_t>(mine.id[i]);
+  }
+  std::vector<Bytes> owned(1);
+  for (std::size_t i = 0; i < mine.size(); ++i)
+    if (owner(mine.x[i][0]) == me) pack(mine, i, owned[0]);
+  mine = Particles<Dim>{};
+  key_.clear();
   settle(p, owned);
 }
 
@@ -351,6 +416,52 @@ Particles<Dim> Slabs<Dim>::gather(const Particles<Dim>& p) const {
   std::sort(records.begin(), records.end(), serial_order);
   Particles<Dim> q;
   for (const Record& rec : records) append(rec, q);
+  return q;
+}
+
+template <int Dim>
+Particles<Dim> Slabs<Dim>::gather_material(const Particles<Dim>& p, std::initializer_list<const char*> fields) const {
+  std::vector<char> wanted;  // per registry field
+  std::size_t length = sizeof(std::uint64_t);  // of a record: the key, then the wanted fields
+  Particles<Dim>::for_each_field(p, [&](const auto& v, const Field& f) {
+    bool w = false;
+    for (const char* name : fields) w = w || std::strcmp(name, f.name) == 0;
+    wanted.push_back(w);
+    if (w) length += sizeof(typename std::decay_t<decltype(v)>::value_type);
+  });
+  Bytes mine;
+  for (std::size_t i = 0; i < p.n_material; ++i) {
+    if (ghost_[i]) continue;
+    mine.resize(mine.size() + length);
+    char* w = mine.data() + mine.size() - length;
+    put(w, key_[i]);
+    std::size_t k = 0;
+    Particles<Dim>::for_each_field(p, [&](const auto& v, const Field&) {
+      if (wanted[k++]) put(w, v[i]);
+    });
+  }
+  const Bytes all = comm_.gather(mine);
+  mine = Bytes{};
+  const std::size_t n = all.size() / length;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order(n);  // (key, record)
+  for (std::size_t j = 0; j < n; ++j) {
+    const char* r = all.data() + j * length;
+    order[j] = {take<std::uint64_t>(r), static_cast<std::uint32_t>(j)};
+  }
+  std::sort(order.begin(), order.end());
+  Particles<Dim> q;
+  q.n_material = n;
+  std::size_t offset = sizeof(std::uint64_t), k = 0;  // of the field in a record
+  Particles<Dim>::for_each_field(q, [&](auto& v, const Field&) {
+    using T = typename std::decay_t<decltype(v)>::value_type;
+    if (!wanted[k++]) return;
+    v.reserve(n);
+    for (const auto& [key, j] : order) {
+      const char* r = all.data() + j * length + offset;
+      v.push_back(take<T>(r));
+    }
+    offset += sizeof(T);
+  });
   return q;
 }
 

@@ -23,6 +23,7 @@
 // first) sorted by key: its rows, in ascending local index, are the serial rows, summed in the same
 // order — bit for bit, whatever the number of ranks.
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <vector>
 
@@ -52,6 +53,17 @@ class Slabs {
   // From the whole system in the serial order (every rank built it): cuts the slabs and keeps this
   // rank's particles and ghosts.
   void distribute(Particles<Dim>& p);
+  // Set-up in shares: no rank holds the whole system. `build` is the case's builder: it gives every
+  // particle, in the serial order, to the add() of the Particles it is handed, which keeps those its
+  // `keep` accepts (Particles::keep), and returns them. It runs twice on every rank. First a survey
+  // that keeps none: the material's count at each x and the bounding box of all particles, so the
+  // slabs are cut where distribute() would cut them. Then each rank keeps its slab's particles (and
+  // those within `margin` of it, for the builder's own tests between neighbouring sites, dropped
+  // after); a particle's key is its index in the serial order after the Solver's first sort into
+  // cells of size `cell` on the grid of that bounding box: (its cell, its id). The ghosts come
+  // from their owners, as at a migration.
+  void distribute_built(Particles<Dim>& p, const std::function<Particles<Dim>(Particles<Dim>)>& build, double cell,
+                        double margin);
   // Owned particles outside the slab go to their owner; the ghosts are made anew (all fields).
   // The slabs are cut anew first if they are out of balance: `busy_seconds` is this rank's time
   // in the phases since the last migrate (0: not measured; then the counts decide).
@@ -66,6 +78,11 @@ class Slabs {
   double local_max_displacement2(const std::vector<V>& x) const;
   // Every rank's owned particles on rank 0, in the serial order; elsewhere empty.
   Particles<Dim> gather(const Particles<Dim>& p) const;
+  // Every rank's owned material on rank 0, in the serial order, with only the named fields
+  // (registry names; the other arrays stay empty: not consistent()); elsewhere empty. For what needs
+  // a few fields of every particle, e.g. the deposit profile x, mass and ρ: ≈ 40 bytes a particle
+  // where gather() takes ≈ 250 (and twice, as records and as arrays).
+  Particles<Dim> gather_material(const Particles<Dim>& p, std::initializer_list<const char*> fields) const;
   // This rank's owned particles (material first, each kind in key order: its part of the serial
   // order), with their keys if asked: its piece of a frame or a checkpoint.
   Particles<Dim> owned(const Particles<Dim>& p, std::vector<std::uint64_t>* keys = nullptr) const;

@@ -14,12 +14,17 @@ void Particles<Dim>::add(const V& pos, double m, double density, const Tensor3& 
   // Material first: a material particle may only be added before any boundary particle.
   if (kind == Kind::material && n_material != size())
     throw Error("internal: material particles must be added before boundary particles");
+  auto serial = static_cast<std::int64_t>(size());
+  if (keep) {
+    serial = offered++;
+    if (!keep(pos, kind)) return;
+  }
   x.push_back(pos);
   u.push_back(V::Zero());
   mass.push_back(m);
   rho.push_back(density);
   sigma.push_back(stress);
-  id.push_back(static_cast<std::int64_t>(size() - 1));
+  id.push_back(serial);
   normal.push_back(wall_normal);
   if (kind == Kind::material) {
     ++n_material;

@@ -8,6 +8,7 @@
 // the output frames. Reordering, checkpoints, the restore-shape check and the VTU writer all walk
 // that list, so a new field is one line there (and its initial value in `add`).
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/types.hpp"
@@ -66,6 +67,11 @@ struct Particles {
   bool consistent() const;
 
   void add(const V& pos, double m, double density, const Tensor3& stress, Kind kind, const V& wall_normal = V::Zero());
+  // Set-up in shares (parallel/slabs.hpp: each rank keeps its own): when `keep` is set, add()
+  // numbers every particle it is given in the order given (its id, as without `keep`) but stores
+  // only those keep(position, kind) accepts. Not a field; the builders' caller sets and clears it.
+  std::function<bool(const V&, Kind)> keep;
+  std::int64_t offered = 0;  // particles given to add() while `keep` is set
 
   // Permute: new position k holds old particle order[k]. The permutation must map the material
   // range onto itself (and so the boundary range onto itself). For cache locality. `scratch` is

@@ -6,6 +6,8 @@
 #include <functional>
 #include <optional>
 
+#include <sys/resource.h>
+
 #include <fmt/format.h>
 
 #include "core/error.hpp"
@@ -125,6 +127,8 @@ RunRecord record_of(const std::string& status, const RunResult& result, const So
   if (const Slabs<Dim>* slabs = solver.slabs())
     r.ranks = slabs->comm().size(), r.rebalances = slabs->rebalances();
   r.rank_phase_seconds = result.rank_phase_seconds, r.rank_communication_seconds = result.rank_communication_seconds;
+  r.rank_peak_rss_bytes = result.rank_peak_rss_bytes;
+  r.rank_particles = result.rank_particles, r.rank_ghosts = result.rank_ghosts;
   return r;
 }
 
@@ -185,11 +189,10 @@ std::vector<CheckpointPiece> gather_pieces(const Communicator& comm, const Check
 // rank 0 combines them and writes the pvtu and the table row. The figures are those of the serial
 // run to the bit (runs merged exactly, maxima and counts exact, the kinetic energy in fixed point).
 // Returns the bulk's largest speed (every rank).
+// The bulk of every rank's particles: each rank's runs along the bed gathered on rank 0, merged
+// there, the extent sent back (~24 bytes a run; no particle gathered).
 template <int Dim>
-double write_frame_over_ranks(const Communicator& comm, const Solver<Dim>& solver, FrameOutput<Dim>& output,
-                              TimeStepRecord& time_step, bool tally, double rho0) {
-  const Particles<Dim> owned = solver.slabs()->owned(solver.particles());
-  on_all_ranks(comm, [&] { output.write_piece(owned, solver.time(), comm.rank()); });
+BulkExtent bulk_over_ranks(const Communicator& comm, const FrameOutput<Dim>& output, const Particles<Dim>& owned) {
   const std::vector<BulkRun> mine = output.bulk_runs(owned);
   const char* at = reinterpret_cast<const char*>(mine.data());
   const Communicator::Bytes runs = comm.gather(Communicator::Bytes(at, at + mine.size() * sizeof(BulkRun)));
@@ -200,6 +203,15 @@ double write_frame_over_ranks(const Communicator& comm, const Solver<Dim>& solve
     bulk = output.bulk_of(std::move(all));
   }
   comm.broadcast(bulk.begin), comm.broadcast(bulk.end);
+  return bulk;
+}
+
+template <int Dim>
+double write_frame_over_ranks(const Communicator& comm, const Solver<Dim>& solver, FrameOutput<Dim>& output,
+                              TimeStepRecord& time_step, bool tally, double rho0) {
+  const Particles<Dim> owned = solver.slabs()->owned(solver.particles());
+  on_all_ranks(comm, [&] { output.write_piece(owned, solver.time(), comm.rank()); });
+  const BulkExtent bulk = bulk_over_ranks(comm, output, owned);
   FramePartial part = output.partial(owned, bulk);
   double maxima[5] = {part.max_speed2, part.bulk_max_speed2, part.max_height, 0.0, 0.0};
   TimeStepRecord mine_rho;  // this rank's ρ/ρ₀ range
@@ -227,6 +239,13 @@ double write_frame_over_ranks(const Communicator& comm, const Solver<Dim>& solve
   });
   comm.broadcast(bulk_max_speed);
   return bulk_max_speed;
+}
+
+// This process's peak resident set so far [bytes].
+double peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return 1024.0 * static_cast<double>(u.ru_maxrss);
 }
 
 // Wall time of the run, over all its restarts.
@@ -278,8 +297,8 @@ void write_after_failure(Write&& write, const std::function<void(const std::stri
 // Under MPI (more than one rank) every rank runs this loop, writes its pieces of the frames and
 // checkpoints and measures its own particles for the diagnostics (write_frame_over_ranks); rank 0
 // alone writes the other files and shares what decides the loop (the bulk's speed for the at-rest
-// test, a signal, an error). Particles are gathered in the serial order (Solver::all_particles)
-// only at the start (the initial front) and at the end (the deposit profile).
+// test, a signal, an error). No rank holds every particle: at the end the deposit profile gathers
+// the material's x, mass and ρ on rank 0 (Solver::all_material_positions_and_volumes).
 template <int Dim>
 RunResult run(const Case& c, const RunOptions& options) {
   const Communicator& comm = Communicator::world();
@@ -296,10 +315,24 @@ RunResult run(const Case& c, const RunOptions& options) {
   const WallClock wall(restart ? restart->ck.wall_seconds : 0.0);
 
   Solver<Dim> solver(c);
-  const Particles<Dim>& initial = solver.all_particles();
-  result.material_particles = initial.n_material;
-  result.boundary_particles = initial.n_boundary();
-  FrameOutput<Dim> output(c, dir, initial, solver.kernel(), solver.material());
+  // Serially the initial particles give the initial front; on several ranks (none holds them all)
+  // the bulk of the ranks' runs.
+  std::optional<FrameOutput<Dim>> frames;
+  if (const Slabs<Dim>* slabs = solver.slabs()) {
+    const Particles<Dim> owned = slabs->owned(solver.particles());
+    long counts[2] = {static_cast<long>(owned.n_material), static_cast<long>(owned.n_boundary())};
+    comm.sum(counts, 2);
+    result.material_particles = static_cast<std::size_t>(counts[0]);
+    result.boundary_particles = static_cast<std::size_t>(counts[1]);
+    frames.emplace(c, dir, solver.kernel(), solver.material());
+    frames->set_initial_front(bulk_over_ranks(comm, *frames, owned));
+  } else {
+    const Particles<Dim>& initial = solver.particles();
+    result.material_particles = initial.n_material;
+    result.boundary_particles = initial.n_boundary();
+    frames.emplace(c, dir, initial, solver.kernel(), solver.material());
+  }
+  FrameOutput<Dim>& output = *frames;
   const int restarts = restart ? continue_from(*restart, solver, output, result) : 0;
   Kept kept;
   if (restart) {
@@ -346,8 +379,15 @@ RunResult run(const Case& c, const RunOptions& options) {
     if (comm.parallel()) {
       result.rank_communication_seconds = comm.each(comm.seconds());
       result.rank_phase_seconds = comm.each(solver.timers().total());
+      result.rank_peak_rss_bytes = comm.each(peak_rss_bytes());
+      const auto& ghost = solver.slabs()->ghost();
+      const auto ghosts = static_cast<double>(std::count(ghost.begin(), ghost.end(), std::uint8_t{1}));
+      result.rank_ghosts = comm.each(ghosts);
+      result.rank_particles = comm.each(static_cast<double>(ghost.size()) - ghosts);
     }
-    const Particles<Dim>& all = solver.all_particles();
+    // The deposit profile's fields gathered on rank 0 take the neighbour list's place there.
+    if (comm.parallel()) solver.release_neighbours();
+    const Particles<Dim>& all = solver.all_material_positions_and_volumes();
     on_all_ranks(comm, [&] {
       if (root) output.write_deposit_profile(all, solver.kernel());
     });

@@ -51,6 +51,10 @@ struct RunResult {
   // Under MPI, per rank (gathered as the run ends): seconds in the phases of the step, and in
   // collective calls (waits included). Empty on one rank.
   std::vector<double> rank_phase_seconds, rank_communication_seconds;
+  // Under MPI, per rank: the peak resident set [bytes] as the time loop ends (before the deposit
+  // profile gathers the particles on rank 0). Empty on one rank.
+  std::vector<double> rank_peak_rss_bytes;
+  std::vector<double> rank_particles, rank_ghosts;  // under MPI, per rank as the run ends: owned, ghosts
   std::size_t material_particles = 0, boundary_particles = 0;
   int frames = 0;
   int signal = 0;                    // the signal that interrupted the run (0: none)

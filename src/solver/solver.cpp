@@ -45,7 +45,6 @@ Solver<Dim>::Solver(const Case& c)
       diffusion_{c.diffusion_model, c.eta_min, c.eta_max, Dim, std::sin(c.friction_angle * deg)},
       kernel_(c.kernel_type, c.smoothing_length(), Dim),
       bed_(bed_of(c)),
-      p_(build_particles<Dim>(c, bed_, domain_)),
       driver_(c.setup_kind == Setup::simple_shear ? &Solver::step_prescribed_shear : &Solver::step_collapse),
       condition_(c.bed_condition),
       side_condition_(c.side_wall_condition),
@@ -59,21 +58,17 @@ Solver<Dim>::Solver(const Case& c)
       summation_density_(c.summation_density) {
   const bool shear = c.setup_kind == Setup::simple_shear;
   if (!shear) gravity_ = bed_.template gravity<Dim>(c.gravity);
-  // The density that carries each particle's initial stress (the state pressure's ρ_c(1 + p₀/K)),
-  // at the lattice's volume.
-  for (std::size_t a = 0; a < p_.n_material; ++a) {
-    const double rho = material_.initial_density(p_.sigma[a], p_.rho[a]);
-    if (rho != p_.rho[a]) p_.mass[a] *= rho / p_.rho[a], p_.rho[a] = rho;
-  }
-  drho_dt_.assign(p_.n_material, 0.0);
   nbr_.set_skin(neighbour_skin_ratio * kernel_.support());
-  // Cell order from the start: boundary particles never move, so they stay sorted.
-  nbr_.sort_into_cells(p_.x, kernel_);
-  std::vector<std::uint32_t>& order = order_;
-  order.reserve(p_.size());
-  for (auto i : nbr_.cell_order()) if (i < p_.n_material) order.push_back(i);
-  for (auto i : nbr_.cell_order()) if (i >= p_.n_material) order.push_back(i);
-  p_.reorder(order, reorder_scratch_);
+  // The case's particles, with the density that carries each one's initial stress (the state
+  // pressure's ρ_c(1 + p₀/K)) at the lattice's volume.
+  auto build = [&](Particles<Dim> p) {
+    p = build_particles<Dim>(c, bed_, domain_, std::move(p));
+    for (std::size_t a = 0; a < p.n_material; ++a) {
+      const double rho = material_.initial_density(p.sigma[a], p.rho[a]);
+      if (rho != p.rho[a]) p.mass[a] *= rho / p.rho[a], p.rho[a] = rho;
+    }
+    return p;
+  };
   const Communicator& comm = Communicator::world();
   if (comm.parallel()) {
     if (shear)
@@ -82,8 +77,19 @@ Solver<Dim>::Solver(const Case& c)
     // The halo: the search radius and a margin for round-off (a cell of that size straddling a
     // slab edge must lie within it on both sides: parallel/slabs.hpp).
     slabs_ = std::make_unique<Slabs<Dim>>(comm, 1.01 * (kernel_.support() + nbr_.skin()));
-    slabs_->distribute(p_);
+    // Each rank builds only its share, keyed by where the serial first sort into cells (below) puts it.
+    slabs_->distribute_built(p_, build, kernel_.support() + nbr_.skin(), dx_);
+  } else {
+    p_ = build(Particles<Dim>{});
+    // Cell order from the start: boundary particles never move, so they stay sorted.
+    nbr_.sort_into_cells(p_.x, kernel_);
+    std::vector<std::uint32_t>& order = order_;
+    order.reserve(p_.size());
+    for (auto i : nbr_.cell_order()) if (i < p_.n_material) order.push_back(i);
+    for (auto i : nbr_.cell_order()) if (i >= p_.n_material) order.push_back(i);
+    p_.reorder(order, reorder_scratch_);
   }
+  drho_dt_.assign(p_.n_material, 0.0);
   build_neighbours();
   // The initial state: at rest, η from a zero strain rate (the upper clip), accelerations of σ⁰.
   material_.visit([&](const auto& m) {
@@ -259,6 +265,13 @@ template <int Dim>
 const Particles<Dim>& Solver<Dim>::all_particles() {
   if (!slabs_) return p_;
   gathered_ = slabs_->gather(p_);
+  return gathered_;
+}
+
+template <int Dim>
+const Particles<Dim>& Solver<Dim>::all_material_positions_and_volumes() {
+  if (!slabs_) return p_;
+  gathered_ = slabs_->gather_material(p_, {"x", "mass", "rho"});
   return gathered_;
 }
 
