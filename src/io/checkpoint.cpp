@@ -256,7 +256,7 @@ Piece<Dim> read_piece(const std::filesystem::path& file, std::uint64_t length, s
 
 // The pieces' particles in the serial order: material first, each kind by key.
 template <int Dim>
-Particles<Dim> merge_pieces(std::vector<Piece<Dim>>& pieces) {
+Particles<Dim> merge_pieces(std::vector<Piece<Dim>>& pieces, std::vector<std::uint64_t>* sorted_keys = nullptr) {
   Particles<Dim> q;
   std::vector<std::uint64_t> keys;
   for (const Piece<Dim>& piece : pieces) {
@@ -291,6 +291,10 @@ Particles<Dim> merge_pieces(std::vector<Piece<Dim>>& pieces) {
   std::sort(order.begin() + static_cast<std::ptrdiff_t>(q.n_material), order.end(), by_key);
   std::vector<double> scratch;
   q.reorder(order, scratch);
+  if (sorted_keys) {
+    sorted_keys->resize(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) (*sorted_keys)[k] = keys[order[k]];
+  }
   return q;
 }
 
@@ -393,38 +397,61 @@ void write_checkpoint_manifest(const std::filesystem::path& file, const Checkpoi
 }
 
 template <int Dim>
-Checkpoint<Dim> read_checkpoint(const std::filesystem::path& file, std::uint64_t expected_case_hash) {
+CheckpointIndex<Dim> read_checkpoint_index(const std::filesystem::path& file, std::uint64_t expected_case_hash) {
   const std::string name = file.string();
   const std::string bytes = read_bytes(file);
   const bool manifest = bytes.size() >= sizeof magic && std::memcmp(bytes.data(), manifest_magic, sizeof magic) == 0;
   const std::string_view payload = unframe(name, bytes, manifest ? manifest_magic : magic);
   Reader r(name, payload.data(), payload.size());
-  Checkpoint<Dim> ck;
-  read_bookkeeping(r, ck, expected_case_hash);
+  CheckpointIndex<Dim> index;
+  read_bookkeeping(r, index.ck, expected_case_hash);
   if (manifest) {
     read_dimension<Dim>(r, name);
     const auto n_pieces = r.pod<std::uint64_t>();
     if (n_pieces == 0 || n_pieces > payload.size()) throw CheckpointError(name, "damaged: piece count");
-    std::vector<Piece<Dim>> pieces(n_pieces);
-    for (Piece<Dim>& piece : pieces) {
-      const std::string piece_file = r.str();
-      const auto length = r.pod<std::uint64_t>();
-      const auto checksum = r.pod<std::uint64_t>();
-      piece = read_piece<Dim>(file.parent_path() / piece_file, length, checksum, name);
+    index.pieces.resize(n_pieces);
+    for (CheckpointPiece& piece : index.pieces) {
+      piece.file = r.str();
+      piece.length = r.pod<std::uint64_t>();
+      piece.checksum = r.pod<std::uint64_t>();
     }
-    if (!r.at_end()) throw CheckpointError(name, "damaged: trailing bytes after the payload");
-    ck.particles = merge_pieces(pieces);
   } else {
-    read_particles(r, ck.particles, name);
-    if (!r.at_end()) throw CheckpointError(name, "damaged: trailing bytes after the payload");
+    read_particles(r, index.ck.particles, name);
   }
-  return ck;
+  if (!r.at_end()) throw CheckpointError(name, "damaged: trailing bytes after the payload");
+  return index;
+}
+
+template <int Dim>
+Particles<Dim> read_checkpoint_pieces(const std::filesystem::path& manifest, const std::vector<CheckpointPiece>& pieces,
+                                      std::size_t first, std::size_t last, std::vector<std::uint64_t>& keys) {
+  std::vector<Piece<Dim>> read;
+  for (std::size_t j = first; j < last && j < pieces.size(); ++j)
+    read.push_back(read_piece<Dim>(manifest.parent_path() / pieces[j].file, pieces[j].length, pieces[j].checksum,
+                                   manifest.string()));
+  return merge_pieces(read, &keys);
+}
+
+template <int Dim>
+Checkpoint<Dim> read_checkpoint(const std::filesystem::path& file, std::uint64_t expected_case_hash) {
+  CheckpointIndex<Dim> index = read_checkpoint_index<Dim>(file, expected_case_hash);
+  if (!index.pieces.empty()) {
+    std::vector<std::uint64_t> keys;
+    index.ck.particles = read_checkpoint_pieces<Dim>(file, index.pieces, 0, index.pieces.size(), keys);
+  }
+  return std::move(index.ck);
 }
 
 template void write_checkpoint(const std::filesystem::path&, const Checkpoint<2>&);
 template void write_checkpoint(const std::filesystem::path&, const Checkpoint<3>&);
 template Checkpoint<2> read_checkpoint(const std::filesystem::path&, std::uint64_t);
 template Checkpoint<3> read_checkpoint(const std::filesystem::path&, std::uint64_t);
+template CheckpointIndex<2> read_checkpoint_index(const std::filesystem::path&, std::uint64_t);
+template CheckpointIndex<3> read_checkpoint_index(const std::filesystem::path&, std::uint64_t);
+template Particles<2> read_checkpoint_pieces(const std::filesystem::path&, const std::vector<CheckpointPiece>&,
+                                             std::size_t, std::size_t, std::vector<std::uint64_t>&);
+template Particles<3> read_checkpoint_pieces(const std::filesystem::path&, const std::vector<CheckpointPiece>&,
+                                             std::size_t, std::size_t, std::vector<std::uint64_t>&);
 template CheckpointPiece write_checkpoint_piece(const std::filesystem::path&, const Particles<2>&,
                                                 const std::vector<std::uint64_t>&, std::uint64_t, long);
 template CheckpointPiece write_checkpoint_piece(const std::filesystem::path&, const Particles<3>&,

@@ -84,6 +84,23 @@ void write_checkpoint_manifest(const std::filesystem::path& file, const Checkpoi
 template <int Dim>
 Checkpoint<Dim> read_checkpoint(const std::filesystem::path& file, std::uint64_t expected_case_hash);
 
+// The same in parts, for a restart on several ranks where each reads only some of the pieces:
+// the file checked as above, its bookkeeping and the pieces its manifest lists (not read); a whole
+// (serial) checkpoint has no pieces and its particles are read with it.
+template <int Dim>
+struct CheckpointIndex {
+  Checkpoint<Dim> ck;
+  std::vector<CheckpointPiece> pieces;
+};
+template <int Dim>
+CheckpointIndex<Dim> read_checkpoint_index(const std::filesystem::path& file, std::uint64_t expected_case_hash);
+// Pieces [first, last) of the manifest `manifest` lists, each checked against it (a piece missing,
+// damaged or overwritten throws CheckpointError naming it): their particles in the serial order
+// (material first, each kind by key), and their keys in `keys`.
+template <int Dim>
+Particles<Dim> read_checkpoint_pieces(const std::filesystem::path& manifest, const std::vector<CheckpointPiece>& pieces,
+                                      std::size_t first, std::size_t last, std::vector<std::uint64_t>& keys);
+
 // The two checkpoint slots in an output folder.
 std::filesystem::path checkpoint_path(const std::filesystem::path& out_dir, int slot);  // slot 0: A, 1: B
 // Rank `rank`'s piece of the slot's checkpoint: checkpoint_A.R.bin.

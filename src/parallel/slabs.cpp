@@ -118,27 +118,6 @@ void Slabs<Dim>::pack(const Particles<Dim>& p, std::size_t i, Bytes& out) const 
 }
 
 template <int Dim>
-void Slabs<Dim>::distribute(Particles<Dim>& p) {
-  const int ranks = comm_.size();
-  key_.resize(p.size());
-  std::iota(key_.begin(), key_.end(), std::uint64_t{0});
-  ghost_.assign(p.size(), 0);
-  // Equal counts of material particles (of all, if there is none).
-  const std::size_t n = p.n_material > 0 ? p.n_material : p.size();
-  std::vector<double> xs(n);
-  for (std::size_t i = 0; i < n; ++i) xs[i] = p.x[i][0];
-  std::sort(xs.begin(), xs.end());
-  edges_.assign(ranks + 1, 0.0);
-  edges_.front() = -std::numeric_limits<double>::infinity();
-  edges_.back() = std::numeric_limits<double>::infinity();
-  for (int r = 1; r < ranks; ++r) edges_[r] = xs[n * r / ranks];
-  std::vector<Bytes> owned(1);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (owner(p.x[i][0]) == comm_.rank()) pack(p, i, owned[0]);
-  settle(p, owned);
-}
-
-template <int Dim>
 void Slabs<Dim>::distribute_built(Particles<Dim>& p, const std::function<Particles<Dim>(Particles<Dim>)>& build,
                                   double cell, double margin) {
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -153,8 +132,8 @@ void Slabs<Dim>::distribute_built(Particles<Dim>& p, const std::function<Particl
     return false;
   };
   const std::int64_t n_all = build(std::move(survey)).offered;
-  // The edges as distribute() cuts them: the (n r / ranks)-th smallest x of the material (of all
-  // particles, if there is none), counting from 0.
+  // The edges at equal counts: the (n r / ranks)-th smallest x of the material (of all particles,
+  // if there is none), counting from 0.
   std::map<double, long> all;
   if (at_x[0].empty())
     for (const auto& [x, k] : at_x[1]) all[x] += k;
@@ -198,6 +177,18 @@ void Slabs<Dim>::distribute_built(Particles<Dim>& p, const std::function<Particl
   mine = Particles<Dim>{};
   key_.clear();
   settle(p, owned);
+}
+
+template <int Dim>
+void Slabs<Dim>::distribute_read(Particles<Dim>& p, std::vector<std::uint64_t> keys) {
+  const int ranks = comm_.size();
+  key_ = std::move(keys);
+  ghost_.assign(p.size(), 0);
+  edges_.assign(ranks + 1, 0.0);
+  edges_.front() = -std::numeric_limits<double>::infinity();
+  edges_.back() = std::numeric_limits<double>::infinity();
+  cut_at_shares(p, std::vector<double>(ranks, 1.0 / static_cast<double>(ranks)));
+  move_owned(p);
 }
 
 template <int Dim>

@@ -50,20 +50,22 @@ class Slabs {
   using V = Vec<Dim>;
   Slabs(const Communicator& comm, double halo);
 
-  // From the whole system in the serial order (every rank built it): cuts the slabs and keeps this
-  // rank's particles and ghosts.
-  void distribute(Particles<Dim>& p);
   // Set-up in shares: no rank holds the whole system. `build` is the case's builder: it gives every
   // particle, in the serial order, to the add() of the Particles it is handed, which keeps those its
   // `keep` accepts (Particles::keep), and returns them. It runs twice on every rank. First a survey
   // that keeps none: the material's count at each x and the bounding box of all particles, so the
-  // slabs are cut where distribute() would cut them. Then each rank keeps its slab's particles (and
+  // slabs are cut at equal counts of the material (the (n r / ranks)-th smallest x, from 0: where the
+  // serial order's first n r / ranks end). Then each rank keeps its slab's particles (and
   // those within `margin` of it, for the builder's own tests between neighbouring sites, dropped
   // after); a particle's key is its index in the serial order after the Solver's first sort into
   // cells of size `cell` on the grid of that bounding box: (its cell, its id). The ghosts come
   // from their owners, as at a migration.
   void distribute_built(Particles<Dim>& p, const std::function<Particles<Dim>(Particles<Dim>)>& build, double cell,
                         double margin);
+  // A restart: `p` is any part of the system (what this rank read of a checkpoint; the parts of all
+  // ranks together are the system) with its serial-order keys. The slabs are cut at equal counts of
+  // the material over all ranks and every particle goes to its owner; the ghosts are made anew.
+  void distribute_read(Particles<Dim>& p, std::vector<std::uint64_t> keys);
   // Owned particles outside the slab go to their owner; the ghosts are made anew (all fields).
   // The slabs are cut anew first if they are out of balance: `busy_seconds` is this rank's time
   // in the phases since the last migrate (0: not measured; then the counts decide).
@@ -98,8 +100,7 @@ class Slabs {
   using Bytes = Communicator::Bytes;
   int owner(double x) const;
   // The edges at the given shares of the owned material's x over all ranks: the k-th smallest x
-  // for k = n (share_0 + … + share_{r−1}) (k = n r / ranks for equal shares, as distribute() cuts
-  // them), by bisection with one sum of counts per bit.
+  // for k = n (share_0 + … + share_{r−1}), by bisection with one sum of counts per bit.
   void cut_at_shares(const Particles<Dim>& p, const std::vector<double>& share);
   void move_owned(Particles<Dim>& p);
   void pack(const Particles<Dim>& p, std::size_t i, Bytes& out) const;

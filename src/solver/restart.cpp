@@ -1,6 +1,7 @@
 #include "solver/restart.hpp"
 
 #include <algorithm>
+#include <numeric>
 #include <system_error>
 #include <vector>
 
@@ -28,7 +29,7 @@ RestartPoint<Dim> load_newest_checkpoint(const fs::path& dir, const Case& c,
     const fs::path f = checkpoint_path(dir, slot);
     if (!fs::exists(f, ec)) continue;
     try {
-      valid.push_back({read_checkpoint<Dim>(f, hash), f, slot});
+      valid.push_back({read_checkpoint<Dim>(f, hash), {}, f, slot});
     } catch (const CheckpointError& e) {
       problems.push_back(e.what());
     }
@@ -52,12 +53,75 @@ RestartPoint<Dim> load_newest_checkpoint(const fs::path& dir, const Case& c,
   return std::move(valid[best]);
 }
 
+// On several ranks: the manifests (or whole files) on every rank, the newest first; of the newest
+// valid one each rank keeps its part of the pieces. The same files give every rank the same
+// outcome, but for the pieces, which the ranks agree on (Communicator::first_error).
+template <int Dim>
+RestartPoint<Dim> load_over_ranks(const fs::path& dir, const Case& c,
+                                  const std::function<void(const std::string&)>& warn, const Communicator& comm) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw Error("cannot restart: " + dir.string() + " is not a folder (the output folder of an earlier run)");
+  const std::uint64_t hash = case_hash(c);
+  struct Candidate {
+    CheckpointIndex<Dim> index;
+    fs::path file;
+    int slot;
+  };
+  std::vector<Candidate> candidates;
+  std::vector<std::string> problems;
+  for (int slot = 0; slot < 2; ++slot) {
+    const fs::path f = checkpoint_path(dir, slot);
+    if (!fs::exists(f, ec)) continue;
+    try {
+      candidates.push_back({read_checkpoint_index<Dim>(f, hash), f, slot});
+    } catch (const CheckpointError& e) {
+      problems.push_back(e.what());
+    }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.index.ck.steps > b.index.ck.steps; });
+  const auto q = static_cast<std::size_t>(comm.size()), me = static_cast<std::size_t>(comm.rank());
+  for (Candidate& cand : candidates) {
+    RestartPoint<Dim> r{std::move(cand.index.ck), {}, cand.file, cand.slot};
+    std::string error;
+    if (cand.index.pieces.empty()) {  // a whole checkpoint: rank 0's, keyed by its order
+      if (me != 0) r.ck.particles = Particles<Dim>{};
+      r.keys.resize(r.ck.particles.size());
+      std::iota(r.keys.begin(), r.keys.end(), std::uint64_t{0});
+    } else {
+      const std::size_t p = cand.index.pieces.size();
+      try {
+        r.ck.particles = read_checkpoint_pieces<Dim>(cand.file, cand.index.pieces, me * p / q, (me + 1) * p / q, r.keys);
+      } catch (const CheckpointError& e) {
+        error = e.what();
+      }
+    }
+    error = comm.first_error(error);
+    if (error.empty()) {
+      if (warn)
+        for (const auto& problem : problems)
+          warn(fmt::format("refusing checkpoint {}; using {} (t = {:.6g} s) instead", problem, r.file.string(),
+                           r.ck.time));
+      return r;
+    }
+    problems.push_back(error);
+  }
+  if (problems.empty())
+    throw Error("cannot restart: " + dir.string() + " holds no checkpoint (" +
+                checkpoint_path(dir, 0).filename().string() + " or " + checkpoint_path(dir, 1).filename().string() +
+                ")");
+  std::string all;
+  for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
+  throw Error("cannot restart: no usable checkpoint: " + all);
+}
+
 }  // namespace
 
 template <int Dim>
 RestartPoint<Dim> load_restart_point(const fs::path& dir, const Case& c,
-                                     const std::function<void(const std::string&)>& warn) {
-  RestartPoint<Dim> r = load_newest_checkpoint<Dim>(dir, c, warn);
+                                     const std::function<void(const std::string&)>& warn, const Communicator& comm) {
+  RestartPoint<Dim> r = comm.parallel() ? load_over_ranks<Dim>(dir, c, warn, comm) : load_newest_checkpoint<Dim>(dir, c, warn);
   const Checkpoint<Dim>& ck = r.ck;
   const std::string ck_header = ck.diagnostics_csv.substr(0, ck.diagnostics_csv.find('\n') + 1);
   if (ck_header != diagnostics_header)
@@ -103,9 +167,9 @@ void CheckpointSlots::remove_pieces_from(int first_rank) const {
 }
 
 template RestartPoint<2> load_restart_point<2>(const fs::path&, const Case&,
-                                               const std::function<void(const std::string&)>&);
+                                               const std::function<void(const std::string&)>&, const Communicator&);
 template RestartPoint<3> load_restart_point<3>(const fs::path&, const Case&,
-                                               const std::function<void(const std::string&)>&);
+                                               const std::function<void(const std::string&)>&, const Communicator&);
 template fs::path CheckpointSlots::write<2>(const Checkpoint<2>&);
 template fs::path CheckpointSlots::write<3>(const Checkpoint<3>&);
 template CheckpointPiece CheckpointSlots::write_piece<2>(const Particles<2>&, const std::vector<std::uint64_t>&,

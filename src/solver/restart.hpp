@@ -9,12 +9,14 @@
 
 #include "case/case.hpp"
 #include "io/checkpoint.hpp"
+#include "parallel/communicator.hpp"
 
 namespace gransph {
 
 template <int Dim>
 struct RestartPoint {
-  Checkpoint<Dim> ck;
+  Checkpoint<Dim> ck;  // on several ranks ck.particles are this rank's part (below)
+  std::vector<std::uint64_t> keys;  // on several ranks: the serial-order keys of ck.particles
   std::filesystem::path file;
   int slot = 0;
 };
@@ -22,9 +24,17 @@ struct RestartPoint {
 // The newest valid checkpoint in `dir`; a damaged or foreign one is reported through `warn` and
 // skipped. Refuses a checkpoint whose diagnostics.csv has other columns (an older gransph) and a
 // run that already finished at or after case.end_time.
+//
+// On several ranks (collective): every rank reads the manifests, then only its part of the pieces
+// — of P pieces on Q ranks rank r reads pieces [r P / Q, (r + 1) P / Q), about a share's worth, so
+// that no rank holds the whole system (the particles then go to their owners: Solver::restore);
+// on P = Q ranks rank r reads piece r. A piece that is missing, damaged or overwritten refuses its
+// checkpoint on every rank, named by the lowest rank that found it. A whole (serial) checkpoint is
+// read by every rank (to check it) and kept by rank 0 only.
 template <int Dim>
 RestartPoint<Dim> load_restart_point(const std::filesystem::path& dir, const Case& c,
-                                     const std::function<void(const std::string&)>& warn);
+                                     const std::function<void(const std::string&)>& warn,
+                                     const Communicator& comm);
 
 class CheckpointSlots {
  public:

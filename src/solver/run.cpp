@@ -153,7 +153,7 @@ std::optional<RestartPoint<Dim>> open_output(const Case& c, const RunOptions& op
   const bool root = comm.rank() == 0;
   std::optional<RestartPoint<Dim>> r;
   if (options.restart)
-    on_all_ranks(comm, [&] { r = load_restart_point<Dim>(dir, c, root ? options.on_warning : nullptr); });
+    on_all_ranks(comm, [&] { r = load_restart_point<Dim>(dir, c, root ? options.on_warning : nullptr, comm); });
   on_all_ranks(comm, [&] {
     if (!root) return;
     if (r) reopen_output_folder(dir, c.name, r->ck.frames);
@@ -265,7 +265,7 @@ class WallClock {
 template <int Dim>
 int continue_from(RestartPoint<Dim>& r, Solver<Dim>& solver, FrameOutput<Dim>& output, RunResult& result) {
   Checkpoint<Dim>& ck = r.ck;
-  solver.restore({ck.time, ck.last_dt, ck.steps}, std::move(ck.particles));
+  solver.restore({ck.time, ck.last_dt, ck.steps}, std::move(ck.particles), std::move(r.keys));
   output.continue_from(ck);
   result.restarted_from = result.checkpoint_time = ck.time;
   result.checkpoint = r.file;

@@ -116,7 +116,9 @@ class Solver {
   // Checkpoint/restart (solver_state.cpp): the integrator state, and continuing from a saved
   // state and particles (which must come from a Solver of the same case; checked for shape).
   SolverState state() const;
-  void restore(const SolverState& s, Particles<Dim> particles);
+  // Under MPI `particles` are this rank's part of the checkpoint (any part: they go to their
+  // owners) and `keys` their serial-order keys; the shape is checked over all ranks.
+  void restore(const SolverState& s, Particles<Dim> particles, std::vector<std::uint64_t> keys = {});
 
  private:
   // Fresh build of the neighbour list (after a reorder or a change of the particle arrays).

@@ -12,22 +12,29 @@ SolverState Solver<Dim>::state() const {
 }
 
 template <int Dim>
-void Solver<Dim>::restore(const SolverState& s, Particles<Dim> particles) {
-  // Under MPI every rank restores the whole system (in the serial order) and keeps its slab of it.
+void Solver<Dim>::restore(const SolverState& s, Particles<Dim> particles, std::vector<std::uint64_t> keys) {
+  // Under MPI each rank holds a part of the checkpoint: the sizes are summed over the ranks, and
+  // the particles go to their owners in new slabs (Slabs::distribute_read).
   const Particles<Dim>& q = particles;
-  std::size_t size = p_.size(), n_material = p_.n_material;
+  long built[2] = {static_cast<long>(p_.size()), static_cast<long>(p_.n_material)};
+  long read[2] = {static_cast<long>(q.size()), static_cast<long>(q.n_material)};
   if (slabs_) {
-    const Communicator& comm = slabs_->comm();
     long owned = 0;
     for (std::size_t i = 0; i < p_.size(); ++i) owned += !ghost(i);
-    size = static_cast<std::size_t>(comm.sum(owned));
-    n_material = static_cast<std::size_t>(comm.sum(static_cast<long>(slabs_->owned_material())));
+    long all[4] = {owned, static_cast<long>(slabs_->owned_material()), read[0], read[1]};
+    slabs_->comm().sum(all, 4);
+    built[0] = all[0], built[1] = all[1], read[0] = all[2], read[1] = all[3];
   }
-  if (!(q.consistent() && q.size() == size && q.n_material == n_material))
-    throw Error(fmt::format("cannot restore: {} particles ({} material), this case builds {} ({} material)", q.size(),
-                            q.n_material, size, n_material));
+  const bool consistent = slabs_ ? slabs_->comm().max(q.consistent() && keys.size() == q.size() ? 0 : 1) == 0
+                                 : q.consistent();
+  if (!(consistent && read[0] == built[0] && read[1] == built[1])) {
+    const std::string message = fmt::format("cannot restore: {} particles ({} material), this case builds {} ({} material)",
+                                            read[0], read[1], built[0], built[1]);
+    if (slabs_) throw AllRanksError(message);
+    throw Error(message);
+  }
   p_ = std::move(particles);
-  if (slabs_) slabs_->distribute(p_);
+  if (slabs_) slabs_->distribute_read(p_, std::move(keys));
   time_ = s.time;
   last_dt_ = s.last_dt;
   steps_ = s.steps;
@@ -36,7 +43,7 @@ void Solver<Dim>::restore(const SolverState& s, Particles<Dim> particles) {
 
 template SolverState Solver<2>::state() const;
 template SolverState Solver<3>::state() const;
-template void Solver<2>::restore(const SolverState&, Particles<2>);
-template void Solver<3>::restore(const SolverState&, Particles<3>);
+template void Solver<2>::restore(const SolverState&, Particles<2>, std::vector<std::uint64_t>);
+template void Solver<3>::restore(const SolverState&, Particles<3>, std::vector<std::uint64_t>);
 
 }  // namespace gransph

@@ -131,6 +131,10 @@ restart restart_a 1 3
 restart restart_b 2 1
 restart restart_c 3 3
 restart restart_d 3 2
+# (each rank reads only its part of the pieces: of 4 on 1, 2 or 3 ranks, of 2 on 4)
+restart restart_e 4 1
+restart restart_f 2 4
+restart restart_g 4 3
 # restart_b ended serially: its newest checkpoints are whole files, and their slots' pieces are gone.
 [ -z "$(ls "$tmp/restart_b" | grep 'checkpoint_.\..\.bin')" ] || fail "restart_b: stale checkpoint pieces left"
 [ -z "$(ls "$tmp/restart_d" | grep 'checkpoint_.\.2\.bin')" ] || fail "restart_d: the third rank's pieces left"
@@ -145,6 +149,28 @@ mpirun 2 "$gransph" run "$case_file" --restart "$tmp/damaged" --threads 1 "${set
 grep -q "refusing checkpoint $piece: not the piece that the manifest" "$tmp/err" ||
   { cat "$tmp/err" >&2; fail "damaged: the damaged piece was not named"; }
 same_as_serial damaged
+
+# A missing piece: the newest checkpoint of 3 ranks without its third piece is refused on 2 ranks,
+# naming the piece, and the run continues from the older one; without a piece in either slot the
+# restart stops, exit 2, naming both.
+mpirun 3 "$gransph" run "$case_file" --out "$tmp/missing" --threads 1 "${half[@]}"
+newest=$(ls -t "$tmp/missing"/checkpoint_?.bin | head -1)
+rm "${newest%.bin}.2.bin"
+cp -r "$tmp/missing" "$tmp/missing_both"
+mpirun 2 "$gransph" run "$case_file" --restart "$tmp/missing" --threads 1 "${sets[@]}" 2> "$tmp/err" > /dev/null
+grep -q "refusing checkpoint ${newest%.bin}.2.bin: missing: the piece that the manifest $newest lists" "$tmp/err" ||
+  { cat "$tmp/err" >&2; fail "missing: the missing piece was not named"; }
+same_as_serial missing
+older=$(ls -t "$tmp/missing_both"/checkpoint_?.bin | tail -1)
+rm "${older%.bin}.1.bin"
+set +e
+mpirun 2 "$gransph" run "$case_file" --restart "$tmp/missing_both" --threads 1 "${sets[@]}" 2> "$tmp/err" > /dev/null
+rc=$?
+set -e
+[ "$rc" = 2 ] || { cat "$tmp/err" >&2; fail "missing_both: exit $rc, expected 2"; }
+[ "$(grep -c '^gransph: error: cannot restart: no usable checkpoint: .*2\.bin: missing: .*1\.bin: missing' "$tmp/err")" = 1 ] &&
+  grep -q "$(basename "${older%.bin}").1.bin: missing" "$tmp/err" || { cat "$tmp/err" >&2; fail "missing_both: the pieces were not named"; }
+echo "ok: a missing piece is named; the older checkpoint continues, or with none the restart stops"
 
 # SIGTERM to the ranks (as Slurm's scancel sends it) as soon as frame 1 is there: exit 143, run.json
 # "interrupted", a checkpoint in pieces; continued on 3 ranks, the uninterrupted serial run's results.
