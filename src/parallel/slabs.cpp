@@ -410,16 +410,26 @@ Particles<Dim> Slabs<Dim>::gather(const Particles<Dim>& p) const {
   return q;
 }
 
+namespace {
+// Which registry fields are named, and the length of a record of them after its key.
 template <int Dim>
-Particles<Dim> Slabs<Dim>::gather_material(const Particles<Dim>& p, std::initializer_list<const char*> fields) const {
-  std::vector<char> wanted;  // per registry field
-  std::size_t length = sizeof(std::uint64_t);  // of a record: the key, then the wanted fields
-  Particles<Dim>::for_each_field(p, [&](const auto& v, const Field& f) {
+std::size_t named_fields(std::initializer_list<const char*> fields, std::vector<char>& wanted) {
+  std::size_t length = sizeof(std::uint64_t);
+  Particles<Dim> empty;
+  Particles<Dim>::for_each_field(empty, [&](const auto& v, const Field& f) {
     bool w = false;
     for (const char* name : fields) w = w || std::strcmp(name, f.name) == 0;
     wanted.push_back(w);
     if (w) length += sizeof(typename std::decay_t<decltype(v)>::value_type);
   });
+  return length;
+}
+}  // namespace
+
+template <int Dim>
+Communicator::Bytes Slabs<Dim>::pack_material(const Particles<Dim>& p, std::initializer_list<const char*> fields) const {
+  std::vector<char> wanted;
+  const std::size_t length = named_fields<Dim>(fields, wanted);
   Bytes mine;
   for (std::size_t i = 0; i < p.n_material; ++i) {
     if (ghost_[i]) continue;
@@ -431,6 +441,13 @@ Particles<Dim> Slabs<Dim>::gather_material(const Particles<Dim>& p, std::initial
       if (wanted[k++]) put(w, v[i]);
     });
   }
+  return mine;
+}
+
+template <int Dim>
+Particles<Dim> Slabs<Dim>::gather_packed(Bytes mine, std::initializer_list<const char*> fields) const {
+  std::vector<char> wanted;
+  const std::size_t length = named_fields<Dim>(fields, wanted);
   const Bytes all = comm_.gather(mine);
   mine = Bytes{};
   const std::size_t n = all.size() / length;

@@ -298,7 +298,7 @@ void write_after_failure(Write&& write, const std::function<void(const std::stri
 // checkpoints and measures its own particles for the diagnostics (write_frame_over_ranks); rank 0
 // alone writes the other files and shares what decides the loop (the bulk's speed for the at-rest
 // test, a signal, an error). No rank holds every particle: at the end the deposit profile gathers
-// the material's x, mass and ρ on rank 0 (Solver::all_material_positions_and_volumes).
+// the material's x, mass and ρ on rank 0 (Solver::final_material_positions_and_volumes).
 template <int Dim>
 RunResult run(const Case& c, const RunOptions& options) {
   const Communicator& comm = Communicator::world();
@@ -385,9 +385,7 @@ RunResult run(const Case& c, const RunOptions& options) {
       result.rank_ghosts = comm.each(ghosts);
       result.rank_particles = comm.each(static_cast<double>(ghost.size()) - ghosts);
     }
-    // The deposit profile's fields gathered on rank 0 take the neighbour list's place there.
-    if (comm.parallel()) solver.release_neighbours();
-    const Particles<Dim>& all = solver.all_material_positions_and_volumes();
+    const Particles<Dim>& all = solver.final_material_positions_and_volumes();
     on_all_ranks(comm, [&] {
       if (root) output.write_deposit_profile(all, solver.kernel());
     });
