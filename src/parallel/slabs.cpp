@@ -132,21 +132,20 @@ void Slabs<Dim>::distribute_built(Particles<Dim>& p, const std::function<Particl
     return false;
   };
   const std::int64_t n_all = build(std::move(survey)).offered;
-  // The edges at equal counts: the (n r / ranks)-th smallest x of the material (of all particles,
-  // if there is none), counting from 0.
-  std::map<double, long> all;
-  if (at_x[0].empty())
-    for (const auto& [x, k] : at_x[1]) all[x] += k;
-  const std::map<double, long>& xs = at_x[0].empty() ? all : at_x[0];
+  // The edges at equal weights (weight_of: material and dummies by their memory): the x where
+  // the (n r / ranks)-th unit of weight lies, counting from 0, of the n in all.
+  std::map<double, std::size_t> xs;
+  for (int kind = 0; kind < 2; ++kind)
+    for (const auto& [x, k] : at_x[kind]) xs[x] += static_cast<std::size_t>(k) * weight_of(kind == 0);
   std::size_t n = 0;
-  for (const auto& [x, k] : xs) n += static_cast<std::size_t>(k);
+  for (const auto& [x, k] : xs) n += k;
   edges_.assign(ranks + 1, 0.0);
   edges_.front() = -inf, edges_.back() = inf;
   auto next = xs.begin();
   std::size_t below = 0;  // of the x before `next`
   for (int r = 1; r < ranks && n > 0; ++r) {
     const std::size_t k = n * r / ranks;
-    while (below + static_cast<std::size_t>(next->second) <= k) below += static_cast<std::size_t>(next->second), ++next;
+    while (below + next->second <= k) below += next->second, ++next;
     edges_[r] = next->first;
   }
   // The serial sort's grid (NeighbourList::sort_cells): cells of `cell` from the box's low corner.
@@ -203,7 +202,7 @@ void Slabs<Dim>::migrate(Particles<Dim>& p, double busy_seconds) {
 
 template <int Dim>
 SlabBalance Slabs<Dim>::balance(double busy_seconds) const {
-  return balance_of(comm_.each(static_cast<double>(owned_material_)), comm_.each(busy_seconds));
+  return balance_of(comm_.each(static_cast<double>(owned_weight_)), comm_.each(busy_seconds));
 }
 
 template <int Dim>
@@ -214,12 +213,17 @@ void Slabs<Dim>::cut_at_shares(const Particles<Dim>& p, const std::vector<double
     std::memcpy(&b, &x, sizeof b);
     return b >> 63 ? ~b : b | (std::uint64_t{1} << 63);
   };
-  std::vector<std::uint64_t> xs;
-  for (std::size_t i = 0; i < p.n_material; ++i)
-    if (!ghost_[i]) xs.push_back(ordered(p.x[i][0]));
-  std::sort(xs.begin(), xs.end());
+  std::vector<std::pair<std::uint64_t, long>> owned;  // (x, weight)
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!ghost_[i]) owned.emplace_back(ordered(p.x[i][0]), weight_of(i < p.n_material));
+  std::sort(owned.begin(), owned.end());
+  std::vector<std::uint64_t> xs(owned.size());
+  std::vector<long> weight_to(owned.size() + 1, 0);  // the weight of xs[0 .. k)
+  for (std::size_t k = 0; k < owned.size(); ++k)
+    xs[k] = owned[k].first, weight_to[k + 1] = weight_to[k] + owned[k].second;
+  owned = {};
   const int ranks = comm_.size();
-  const long n = comm_.sum(static_cast<long>(xs.size()));
+  const long n = comm_.sum(weight_to.back());
   // For each inner edge the smallest value v with count(x ≤ v) > k: its bits from the highest down.
   std::vector<std::uint64_t> v(ranks - 1, 0);
   std::vector<long> count(ranks - 1), target(ranks - 1);
@@ -231,7 +235,7 @@ void Slabs<Dim>::cut_at_shares(const Particles<Dim>& p, const std::vector<double
   for (int bit = 63; bit >= 0; --bit) {
     for (int r = 1; r < ranks; ++r) {
       const std::uint64_t below = v[r - 1] | ((std::uint64_t{1} << bit) - 1);  // the largest v with this bit 0
-      count[r - 1] = static_cast<long>(std::upper_bound(xs.begin(), xs.end(), below) - xs.begin());
+      count[r - 1] = weight_to[std::upper_bound(xs.begin(), xs.end(), below) - xs.begin()];
     }
     comm_.sum(count.data(), ranks - 1);
     for (int r = 1; r < ranks; ++r)
@@ -286,13 +290,14 @@ void Slabs<Dim>::settle(Particles<Dim>& p, const std::vector<Bytes>& owned) {
   Particles<Dim> q;
   key_.resize(records.size());
   ghost_.resize(records.size());
-  owned_material_ = 0;
+  owned_material_ = 0, owned_weight_ = 0;
   for (std::size_t k = 0; k < order.size(); ++k) {
     const Record& rec = records[order[k]];
     position[order[k]] = static_cast<std::uint32_t>(k);
     key_[k] = rec.key;
     ghost_[k] = order[k] >= n_owned;
     owned_material_ += rec.material && order[k] < n_owned;
+    if (order[k] < n_owned) owned_weight_ += weight_of(rec.material);
     append(rec, q);
   }
   send_.assign(ranks, {});

@@ -1,11 +1,12 @@
 #pragma once
 // Domain decomposition in slabs along the computational frame's x (along the bed): rank r owns
 // the particles, material and boundary, with edge_r ≤ x < edge_{r+1}, the edges cut at equal
-// counts of material particles at the start. At a migration they are cut anew when the ranks'
-// busy times since the last one (the phases of the step, waits not counted) are out of balance:
-// the largest over the mean above rebalance_threshold. Each rank then gets a count of material in
-// proportion to the rate it has shown (owned material per busy second), so a slower core, or a
-// slab whose particles cost more, gets fewer (LAMMPS's time-weighted balance does the same); the
+// sums of weight (weight_of: material 2, dummies 1, as their memory) at the start. At a migration
+// they are cut anew when the ranks' busy times since the last one (the phases of the step, waits
+// not counted) are out of balance: the largest over the mean above rebalance_threshold. Each rank
+// then gets weight in proportion to the rate it has shown (owned weight per busy second), so a
+// slower core, or a slab whose particles cost more, gets fewer (LAMMPS's time-weighted balance
+// does the same); the
 // keys below do not depend on the edges, so neither do the results. Each rank also holds ghost
 // copies of the other ranks' particles within `halo` (≥ the search radius 2h + skin) of its slab:
 // a particle that stays inside the slab until the next neighbour-list build (none moves more than
@@ -34,10 +35,10 @@ namespace gransph {
 
 enum class Ghosts { material, boundary, all };  // which ghosts a forward updates
 
-// Each rank's share of the material for equal busy times, from its count and its busy seconds:
+// Each rank's share of the weight for equal busy times, from its weight and its busy seconds:
 // its rate (count / busy) over the sum of the rates; and the imbalance, the largest busy time over
-// the mean (1: balanced). When a rank is not measured (no busy time, or no material): equal shares,
-// and the imbalance of the counts.
+// the mean (1: balanced). When a rank is not measured (no busy time, or no weight): equal shares,
+// and the imbalance of the weights.
 struct SlabBalance {
   std::vector<double> share;
   double imbalance;
@@ -104,9 +105,14 @@ class Slabs {
 
  private:
   using Bytes = Communicator::Bytes;
+  // What the slabs are cut at equal sums of: a particle's weight, material 2 and dummies 1 — their
+  // memory (≈ 2.4 and 1.2 KiB a particle in 3D, benchmarks/README.md), so that the slab which reaches
+  // past the material's front does not hold every dummy beyond it besides its share of material.
+  static long weight_of(bool material) { return material ? 2 : 1; }
   int owner(double x) const;
-  // The edges at the given shares of the owned material's x over all ranks: the k-th smallest x
-  // for k = n (share_0 + … + share_{r−1}), by bisection with one sum of counts per bit.
+  // The edges at the given shares of the owned particles' weights over all ranks: the x where the
+  // k-th unit of weight lies for k = n (share_0 + … + share_{r−1}) (n: the sum of the weights), by
+  // bisection with one sum of weights per bit.
   void cut_at_shares(const Particles<Dim>& p, const std::vector<double>& share);
   void move_owned(Particles<Dim>& p);
   void pack(const Particles<Dim>& p, std::size_t i, Bytes& out) const;
@@ -122,6 +128,7 @@ class Slabs {
   std::vector<std::vector<std::uint32_t>> send_, recv_;  // per rank: owned it holds as ghosts; its ghosts here
   std::vector<V> x_build_;
   std::size_t owned_material_ = 0;
+  long owned_weight_ = 0;  // of the owned particles (weight_of)
   int rebalances_ = 0;
 };
 
