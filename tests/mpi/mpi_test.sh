@@ -79,6 +79,18 @@ same_as_serial ranks3_3d serial3d channel_collapse_3d
   fail "ranks3: frame 2 is not 3 pieces"
 [ -z "$(ls "$tmp/serial/frames" | grep -v '\.vtu$')" ] || fail "serial: frames/ holds more than .vtu files"
 grep -q '"ranks": 3' "$tmp/ranks3/run.json" || fail "ranks3: run.json does not say 3 ranks"
+# At the end each rank holds its slab and its ghosts, not the system, and the owned particles are
+# the system's (run.json; in this small case the halo is a fifth of a slab, and the dummies are
+# half the particles). What the set-up holds is the peak RSS per rank: benchmarks/README.md.
+python3 - "$tmp/ranks4/run.json" << 'PY' || fail "ranks4: a rank holds more than its share"
+import json, sys
+r = json.load(open(sys.argv[1]))
+total, mpi = r["material_particles"] + r["boundary_particles"], r["mpi"]
+assert sum(mpi["particles"]) == total, (mpi["particles"], total)
+held = [int(p + g) for p, g in zip(mpi["particles"], mpi["ghosts"])]
+assert max(held) < 0.6 * total, (held, total)
+print(f"ok: on 4 ranks each holds {held} of the {total} particles (owned and ghosts)")
+PY
 
 # gransph render reads the pvtu series: the pictures of 2 ranks are the serial run's (pixel-near:
 # the pieces draw the particles in another order).
