@@ -422,6 +422,28 @@ CheckpointIndex<Dim> read_checkpoint_index(const std::filesystem::path& file, st
   return index;
 }
 
+bool is_checkpoint_manifest(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  char head[sizeof manifest_magic] = {};
+  in.read(head, sizeof head);
+  return in && std::memcmp(head, manifest_magic, sizeof head) == 0;
+}
+
+template <int Dim>
+std::string checkpoint_bookkeeping(const Checkpoint<Dim>& ck) {
+  Writer w;
+  write_bookkeeping(w, ck);
+  return w.bytes();
+}
+
+template <int Dim>
+Checkpoint<Dim> checkpoint_of_bookkeeping(const std::string& bytes) {
+  Reader r("the checkpoint's bookkeeping sent by rank 0", bytes.data(), bytes.size());
+  Checkpoint<Dim> ck;
+  read_bookkeeping(r, ck, 0);
+  return ck;
+}
+
 template <int Dim>
 Particles<Dim> read_checkpoint_pieces(const std::filesystem::path& manifest, const std::vector<CheckpointPiece>& pieces,
                                       std::size_t first, std::size_t last, std::vector<std::uint64_t>& keys) {
@@ -446,6 +468,10 @@ template void write_checkpoint(const std::filesystem::path&, const Checkpoint<2>
 template void write_checkpoint(const std::filesystem::path&, const Checkpoint<3>&);
 template Checkpoint<2> read_checkpoint(const std::filesystem::path&, std::uint64_t);
 template Checkpoint<3> read_checkpoint(const std::filesystem::path&, std::uint64_t);
+template std::string checkpoint_bookkeeping(const Checkpoint<2>&);
+template std::string checkpoint_bookkeeping(const Checkpoint<3>&);
+template Checkpoint<2> checkpoint_of_bookkeeping(const std::string&);
+template Checkpoint<3> checkpoint_of_bookkeeping(const std::string&);
 template CheckpointIndex<2> read_checkpoint_index(const std::filesystem::path&, std::uint64_t);
 template CheckpointIndex<3> read_checkpoint_index(const std::filesystem::path&, std::uint64_t);
 template Particles<2> read_checkpoint_pieces(const std::filesystem::path&, const std::vector<CheckpointPiece>&,

@@ -94,6 +94,14 @@ struct CheckpointIndex {
 };
 template <int Dim>
 CheckpointIndex<Dim> read_checkpoint_index(const std::filesystem::path& file, std::uint64_t expected_case_hash);
+// Whether `file` starts as a manifest does (its first 8 bytes; not checked further).
+bool is_checkpoint_manifest(const std::filesystem::path& file);
+// A checkpoint's bookkeeping (all but its particles) as bytes, and back: what a restart on several
+// ranks sends from rank 0, which read a whole checkpoint, to the others.
+template <int Dim>
+std::string checkpoint_bookkeeping(const Checkpoint<Dim>& ck);
+template <int Dim>
+Checkpoint<Dim> checkpoint_of_bookkeeping(const std::string& bytes);
 // Pieces [first, last) of the manifest `manifest` lists, each checked against it (a piece missing,
 // damaged or overwritten throws CheckpointError naming it): their particles in the serial order
 // (material first, each kind by key), and their keys in `keys`.

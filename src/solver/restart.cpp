@@ -70,14 +70,40 @@ RestartPoint<Dim> load_over_ranks(const fs::path& dir, const Case& c,
   };
   std::vector<Candidate> candidates;
   std::vector<std::string> problems;
+  const bool root = comm.rank() == 0;
   for (int slot = 0; slot < 2; ++slot) {
     const fs::path f = checkpoint_path(dir, slot);
     if (!fs::exists(f, ec)) continue;
-    try {
-      candidates.push_back({read_checkpoint_index<Dim>(f, hash), f, slot});
-    } catch (const CheckpointError& e) {
-      problems.push_back(e.what());
+    if (is_checkpoint_manifest(f)) {  // small: every rank reads it
+      try {
+        candidates.push_back({read_checkpoint_index<Dim>(f, hash), f, slot});
+      } catch (const CheckpointError& e) {
+        problems.push_back(e.what());
+      }
+      continue;
     }
+    // A whole checkpoint: rank 0 reads it (and keeps its particles); the others get its bookkeeping.
+    CheckpointIndex<Dim> index;
+    std::string error;
+    if (root) {
+      try {
+        index = read_checkpoint_index<Dim>(f, hash);
+      } catch (const CheckpointError& e) {
+        error = e.what();
+      }
+    }
+    if (!(error = comm.first_error(error)).empty()) {
+      problems.push_back(error);
+      continue;
+    }
+    std::vector<Communicator::Bytes> send(comm.size());
+    if (root) {
+      const std::string b = checkpoint_bookkeeping(index.ck);
+      for (int r = 1; r < comm.size(); ++r) send[r].assign(b.begin(), b.end());
+    }
+    const std::vector<Communicator::Bytes> got = comm.exchange(send);
+    if (!root) index.ck = checkpoint_of_bookkeeping<Dim>(std::string(got[0].begin(), got[0].end()));
+    candidates.push_back({std::move(index), f, slot});
   }
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& a, const Candidate& b) { return a.index.ck.steps > b.index.ck.steps; });
@@ -86,7 +112,6 @@ RestartPoint<Dim> load_over_ranks(const fs::path& dir, const Case& c,
     RestartPoint<Dim> r{std::move(cand.index.ck), {}, cand.file, cand.slot};
     std::string error;
     if (cand.index.pieces.empty()) {  // a whole checkpoint: rank 0's, keyed by its order
-      if (me != 0) r.ck.particles = Particles<Dim>{};
       r.keys.resize(r.ck.particles.size());
       std::iota(r.keys.begin(), r.keys.end(), std::uint64_t{0});
     } else {

@@ -30,7 +30,7 @@ struct RestartPoint {
 // that no rank holds the whole system (the particles then go to their owners: Solver::restore);
 // on P = Q ranks rank r reads piece r. A piece that is missing, damaged or overwritten refuses its
 // checkpoint on every rank, named by the lowest rank that found it. A whole (serial) checkpoint is
-// read by every rank (to check it) and kept by rank 0 only.
+// read and checked by rank 0 alone, which sends its bookkeeping to the others.
 template <int Dim>
 RestartPoint<Dim> load_restart_point(const std::filesystem::path& dir, const Case& c,
                                      const std::function<void(const std::string&)>& warn,
