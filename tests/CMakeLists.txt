@@ -42,7 +42,8 @@ if(GRANSPH_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME mpi_bit_identical
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_test.sh $<TARGET_FILE:gransph> ${PROJECT_SOURCE_DIR}
                    ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:frame_compare> ${png_near})
-  set_tests_properties(mpi_bit_identical PROPERTIES LABELS "mpi" TIMEOUT 300)
+  # 2.5 min alone on 2 cores; the limit leaves room for the tests ctest -j 2 runs beside it (a hang still fails).
+  set_tests_properties(mpi_bit_identical PROPERTIES LABELS "mpi" TIMEOUT 900)
   # Faults on 3 ranks (a rank killed, a rank that cannot write, the disk full, SIGINT to mpirun):
   # every rank stops, one message, what is kept named and whole (about 25 s; the disk full needs root).
   add_test(NAME mpi_faults
