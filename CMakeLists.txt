@@ -30,6 +30,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(GDAL REQUIRED)  # DEMs in (bed.surface_file) and hazard maps out, as GeoTIFF
 # One find_package for VTK with every component any target uses (the renderer's components bring
 # imported dependencies — X11, GLEW, Freetype — that must be visible where VTK is found).
 set(GRANSPH_VTK_COMPONENTS CommonCore CommonDataModel IOXML)

@@ -12,6 +12,8 @@ packages=(
   ffmpeg
   xvfb  # an X server for the ParaView script's test (Debian's ParaView renders through X only)
   libopenmpi-dev openmpi-bin
+  libgdal-dev  # DEMs (bed.surface_file) and the hazard maps (GeoTIFF)
+  python3-numpy python3-gdal python-matplotlib-data  # scripts/jacksboro_dem.py: the real-DEM case's GeoTIFF
   clang libclang-rt-14-dev
 )
 missing=()

@@ -1,7 +1,9 @@
 # The solver library: everything but the command line. It never links rendering.
 add_library(gransph_solver STATIC
   sph/kernel.cpp
-  bed/bed.cpp
+  bed/profile.cpp
+  bed/surface.cpp
+  bed/raster.cpp
   sph/neighbours.cpp
   material/drucker_prager.cpp
   material/material.cpp
@@ -30,7 +32,7 @@ add_library(gransph_solver STATIC
 target_include_directories(gransph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gransph_solver
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus fmt::fmt
-  PRIVATE gransph_reference nlohmann_json::nlohmann_json VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+  PRIVATE gransph_reference nlohmann_json::nlohmann_json GDAL::GDAL VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(gransph_solver PRIVATE GRANSPH_GIT_REVISION="${GRANSPH_GIT_REVISION}")
 if(GRANSPH_MPI)
   target_link_libraries(gransph_solver PUBLIC MPI::MPI_C)

@@ -10,7 +10,7 @@ namespace {
 // The coordinate the front is measured in: the arc length along the bed, or the distance from the axis.
 template <int Dim>
 double front_coordinate(const Bed& bed, const Vec<Dim>& x, const FrontGeometry& g) {
-  const double s = bed.local(x.x(), x.y()).s;
+  const double s = bed.local<Dim>(x).s;
   if constexpr (Dim == 3)
     if (g.radial) return std::hypot(s - g.x_axis, x.z() - g.z_axis);
   return s;
@@ -81,7 +81,7 @@ FramePartial frame_partial(const Particles<Dim>& p, const Bed& bed, const BulkEx
     f.max_speed2 = std::max(f.max_speed2, v2);
     const double xf = front_coordinate<Dim>(bed, p.x[a], g);
     if (xf >= bulk.begin && xf <= bulk.end) f.bulk_max_speed2 = std::max(f.bulk_max_speed2, v2);
-    if (xf <= bulk.end) hmax = std::max(hmax, bed.local(p.x[a].x(), p.x[a].y()).n + 0.5 * dx);
+    if (xf <= bulk.end) hmax = std::max(hmax, bed.local<Dim>(p.x[a]).n + 0.5 * dx);
   }
   f.max_height = hmax;
   return f;
@@ -95,6 +95,8 @@ FrameDiagnostics frame_diagnostics(const FramePartial& all, const BulkExtent& bu
   d.runout = d.front_position - initial_front;
   if (g.radial) {
     d.horizontal_travel = d.runout, d.travel_angle = d.runout > 0.0 ? 0.0 : NAN;
+  } else if (bed.surface()) {
+    // On a DEM the front's travel is measured in 3D, by the hazard maps (io/hazard_maps.hpp).
   } else {
     // World points of the fronts on the bed (rotations keep the origin's offset out of differences).
     const Eigen::Matrix2d R = bed.to_world().topLeftCorner<2, 2>();

@@ -55,7 +55,8 @@ vtkSmartPointer<vtkUnstructuredGrid> frame_grid(const Particles<Dim>& p, const F
   // Computational frame → world (for a straight bed the bed's x axis points down the slope,
   // (cos θ, −sin θ)); z across is z.
   const Eigen::Matrix3d& R = info.bed.to_world();
-  const Bed::P& origin = info.bed.origin();
+  const Eigen::Vector3d origin = info.bed.world_origin();
+  const bool surface = info.bed.surface() != nullptr;  // (a profile's origin lies at z = 0)
   const Mat<Dim> Rd = R.topLeftCorner<Dim, Dim>();
   // A vector of the dimension in the world frame, as three components (z = 0 in 2D).
   auto world = [&](const Vec<Dim>& v) {
@@ -113,7 +114,7 @@ vtkSmartPointer<vtkUnstructuredGrid> frame_grid(const Particles<Dim>& p, const F
   for (vtkIdType i = 0; i < n; ++i) {
     const bool mat = p.is_material(static_cast<std::size_t>(i));
     const Eigen::Vector3d x = world(p.x[i]);
-    points->SetPoint(i, origin.x() + x.x(), origin.y() + x.y(), x.z());
+    points->SetPoint(i, origin.x() + x.x(), origin.y() + x.y(), surface ? origin.z() + x.z() : x.z());
     const Eigen::Vector3d u = mat ? world(p.u[i]) : Eigen::Vector3d::Zero();
     speed->SetValue(i, Dim == 3 ? u.norm() : u.template head<2>().norm());
     const Eigen::Matrix3d s = R * p.sigma[i] * R.transpose();
@@ -150,6 +151,21 @@ vtkSmartPointer<vtkUnstructuredGrid> frame_grid(const Particles<Dim>& p, const F
   field("particle_spacing", info.particle_spacing);
   field("inclination", info.bed.frame_inclination());
   if (Dim == 3) field("dimension", 3.0);
+  if (const Surface* s = info.bed.surface()) {
+    // The georeferencing (bed/surface.hpp): the points are the local world x = E − E₀, y the
+    // elevation, z = N₀ − N, in the DEM's CRS.
+    field("map_origin_easting", s->map_origin_x());
+    field("map_origin_northing", s->map_origin_y());
+    auto text = [&](const char* name, const std::string& v) {
+      vtkNew<vtkStringArray> a;
+      a->SetName(name);
+      a->InsertNextValue(v);
+      grid->GetFieldData()->AddArray(a);
+    };
+    text("crs_wkt", s->dem().crs_wkt);
+    text("crs_name", s->dem().crs_name);
+    text("axes", "x = easting - map_origin_easting, y = elevation, z = map_origin_northing - northing [m]");
+  }
   return grid;
 }
 

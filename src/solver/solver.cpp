@@ -724,8 +724,8 @@ void Solver<Dim>::check_domain() const {
     const V& x = p_.x[a];
     bool out = !x.allFinite() || !p_.u[a].allFinite();
     if (!out) {
-      const BedPoint b = bed_.local(x.x(), x.y());
-      out = b.s < d.smin || b.s > d.smax || b.n < d.nmin;
+      const BedPoint b = bed_.template local<Dim>(x);
+      out = !(b.s >= d.smin && b.s <= d.smax && b.n >= d.nmin);  // (NaN off a surface's data: out)
     }
     if constexpr (Dim == 3) out = out || x.z() < d.zmin || x.z() > d.zmax;
     if (out) bad = std::min(bad, a);
@@ -739,10 +739,16 @@ std::string Solver<Dim>::domain_error(std::size_t bad) const {
   const V& x = p_.x[bad];
   std::string what, cause;
   const bool finite = x.allFinite() && p_.u[bad].allFinite();
-  const BedPoint b = finite ? bed_.local(x.x(), x.y()) : BedPoint{0.0, 0.0};
+  const BedPoint b = finite ? bed_.template local<Dim>(x) : BedPoint{0.0, 0.0};
   if (!finite) {
     what = "a non-finite position or velocity";
     cause = "the run became unstable: a time step too large (lower numerics.cfl) or a spacing too coarse";
+  } else if (const Surface* s = bed_.surface(); s && !(b.s >= d.smin && b.s <= d.smax && x[Dim - 1] >= d.zmin &&
+                                                       x[Dim - 1] <= d.zmax && !std::isnan(b.n))) {
+    const Eigen::Vector2d m = s->map_of(Eigen::Vector3d(x[0], x[1], x[Dim - 1]));
+    what = fmt::format("left the DEM (at map ({:.7g}, {:.7g}){})", m.x(), m.y(),
+                       std::isnan(b.n) ? ", over its edge or cells with no data" : "");
+    cause = "the DEM is too small for this runout: widen bed.surface_window (or fill no-data cells)";
   } else if (b.s > d.smax) {
     what = fmt::format("passed the end of the bed ({:.4g} m along the bed > {:.4g} m)", b.s, d.smax);
     cause = "the bed is too short for this runout: lengthen bed.length";

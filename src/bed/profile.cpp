@@ -1,4 +1,4 @@
-#include "bed/bed.hpp"
+#include "bed/profile.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@ namespace {
 constexpr double deg = M_PI / 180.0;
 // The normal to the left of t (0 − t_y, not −t_y: a tangent (1, 0) gives (+0, 1), the lattice's
 // own normal, so that a straight bed's dummies carry the same bits as axis-aligned ones).
-Bed::P left_normal(const Bed::P& t) { return {0.0 - t.y(), t.x()}; }
+Profile::P left_normal(const Profile::P& t) { return {0.0 - t.y(), t.x()}; }
 
 Eigen::Matrix3d rotation(double theta_deg) {
   // The computational x axis points down the first segment: (cos θ₀, −sin θ₀) in the world.
@@ -23,9 +23,9 @@ Eigen::Matrix3d rotation(double theta_deg) {
 }
 }  // namespace
 
-Bed Bed::straight(double inclination_deg, double length) {
+Profile Profile::straight(double inclination_deg, double length) {
   // Built in the computational frame directly, so that its tangent is (1, 0) to the bit.
-  Bed b({P(0.0, 0.0), P(1.0, 0.0)});
+  Profile b({P(0.0, 0.0), P(1.0, 0.0)});
   b.theta_deg_ = inclination_deg;
   b.to_world_ = rotation(inclination_deg);
   b.segments_ = {Segment{P(0.0, 0.0), P(1.0, 0.0), 0.0, length}};
@@ -33,7 +33,7 @@ Bed Bed::straight(double inclination_deg, double length) {
   return b;
 }
 
-Bed::Bed(const std::vector<P>& world) {
+Profile::Profile(const std::vector<P>& world) {
   if (world.size() < 2) throw std::invalid_argument("a bed needs at least two points");
   for (std::size_t k = 1; k < world.size(); ++k)
     if (!(world[k].x() > world[k - 1].x())) throw std::invalid_argument("a bed's x must increase point to point");
@@ -51,14 +51,14 @@ Bed::Bed(const std::vector<P>& world) {
   }
 }
 
-const Bed::Segment& Bed::segment_at(double s) const {
+const Profile::Segment& Profile::segment_at(double s) const {
   // The last segment that starts at or before s (the first for s < 0).
   auto it = std::upper_bound(segments_.begin(), segments_.end(), s,
                              [](double v, const Segment& g) { return v < g.s; });
   return it == segments_.begin() ? segments_.front() : *std::prev(it);
 }
 
-BedPoint Bed::local(double x, double y) const {
+BedPoint Profile::local(double x, double y) const {
   // The nearest point of the polyline, the first and last segments extended beyond the ends.
   const P q(x, y);
   BedPoint best{0.0, 0.0};
@@ -89,14 +89,14 @@ BedPoint Bed::local(double x, double y) const {
   return best;
 }
 
-Bed::P Bed::place(double s, double n) const { return place_on(segment_index(s), s, n); }
+Profile::P Profile::place(double s, double n) const { return place_on(segment_index(s), s, n); }
 
-Bed::P Bed::place_on(std::size_t k, double s, double n) const {
+Profile::P Profile::place_on(std::size_t k, double s, double n) const {
   const Segment& g = segments_[k];
   return g.start + (s - g.s) * g.t + n * left_normal(g.t);
 }
 
-Bed::P Bed::normal(double s) const { return left_normal(segment_at(s).t); }
-Bed::P Bed::tangent(double s) const { return segment_at(s).t; }
+Profile::P Profile::normal(double s) const { return left_normal(segment_at(s).t); }
+Profile::P Profile::tangent(double s) const { return segment_at(s).t; }
 
 }  // namespace gransph
