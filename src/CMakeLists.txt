@@ -12,6 +12,8 @@ add_library(gransph_solver STATIC
   particles/particles.cpp
   case/case.cpp
   case/geometry.cpp
+  case/terrain.cpp
+  case/release.cpp
   solver/solver.cpp
   solver/run.cpp
   solver/schedule.cpp

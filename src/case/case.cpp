@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "case/terrain.hpp"
 #include "core/error.hpp"
 #include "material/material.hpp"
 #include "reference/slip.hpp"
@@ -104,9 +105,10 @@ const std::vector<Spec>& schema() {
       {"material", "grain_density", &Case::grain_density, 2450.0, "kg/m^3", 1.0, 1e5, false, false, {},
        "mu_i: ρ_s, the grains' own density (≥ critical_density)"},
       // [column]
-      {"column", "width", &Case::width, Computed{"required, but 2 × column.radius for a cylinder"}, "m", 0.0, 1e3, true, false, {},
+      {"column", "width", &Case::width, Computed{"required, but 2 × column.radius for a cylinder (unused with a release)"}, "m", 0.0, 1e3, true, false, {},
        "column (or shear block) extent along the bed"},
-      {"column", "height", &Case::height, Required{}, "m", 0.0, 1e3, true, false, {},
+      {"column", "height", &Case::height, Computed{"required, but the release's thickness with a [release]"}, "m", 0.0,
+       1e3, true, false, {},
        "column (or shear block) extent normal to the bed"},
       {"column", "k0", &Case::k0, Computed{"1 - sin(friction_angle)"}, "", 0.0, 2.0, false, false, {},
        "initial lateral stress ratio K₀ = σ_h/σ_v (σ_zz too)"},
@@ -153,6 +155,26 @@ const std::vector<Spec>& schema() {
        "tan δ_w · 2|σ_zz|/W per unit volume against each moving particle's velocity (0: no walls, plane strain)"},
       {"bed", "side_wall_friction_angle", &Case::side_wall_friction_angle, 0.0, "deg", 0.0, 89.0, false, false, {},
        "2D: δ_w, the Coulomb friction angle of the channel's side walls (with bed.channel_width)"},
+      {"bed", "surface_file", &Case::surface_file, "", "", -inf, inf, false, false, {},
+       "3D terrain: the bed is this DEM (GeoTIFF, ESRI ASCII grid, anything GDAL reads; north-up, elevations in metres "
+       "in a projected CRS), relative to the case file; sets bed.inclination (its mean plane's) and bed.length and "
+       "bed.width (its extent in that plane); needs a [release]; no walls"},
+      {"bed", "surface_window", &Case::surface_window, Computed{"the whole raster"}, "m", -inf, inf, false, false, {},
+       "a crop of bed.surface_file [[xmin, ymin], [xmax, ymax]] in the raster's map coordinates (its CRS)"},
+      {"bed", "surface_resample", &Case::surface_resample, Computed{"numerics.particle_spacing"}, "m", 0.0, 1e4, true,
+       false, {}, "the spacing the DEM is resampled at, in the frame of its mean plane: the surface the dummy layers "
+                  "follow (bilinear between these nodes); coarser smooths the ground"},
+      // [release]
+      {"release", "polygon", &Case::release_polygon, Computed{"release.polygon_file, else none"}, "m", -inf, inf, false,
+       false, {}, "the release area on bed.surface_file: [[x, y], ...] in its map coordinates (at least 3 points); "
+                  "the material inside it, from the ground up, is released, the rest is bed"},
+      {"release", "polygon_file", &Case::release_polygon_file, "", "", -inf, inf, false, false, {},
+       "release.polygon from a CSV file of x,y rows (map coordinates; a header line allowed), relative to the case file"},
+      {"release", "depth", &Case::release_depth, 0.0, "m", 0.0, 1e3, false, false, {},
+       "the release's depth, normal to the slope (required unless release.surface_file)"},
+      {"release", "surface_file", &Case::release_surface_file, "", "", -inf, inf, false, false, {},
+       "the sliding surface, a raster on bed.surface_file's grid: the release is the ground between it and "
+       "bed.surface_file inside release.polygon (the depth the difference of the two); the bed is the lower of the two"},
       // [numerics]
       {"numerics", "particle_spacing", &Case::particle_spacing, Required{}, "m", 0.0, inf, true, false, {},
        "initial particle spacing Δx"},
@@ -255,7 +277,11 @@ std::string allowed_text(const Spec& s) {
   }
   if (s.field.index() == 2) return "true or false";
   if (s.field.index() == 3) return "a string";
-  if (s.field.index() == 4) return "[[x, y], ...]: at least 2 points, x increasing [m]";
+  if (s.field.index() == 4) {
+    if (std::string(s.key) == "surface_window") return "[[xmin, ymin], [xmax, ymax]] [m]";
+    if (std::string(s.section) == "release") return "[[x, y], ...]: at least 3 points [m]";
+    return "[[x, y], ...]: at least 2 points, x increasing [m]";
+  }
   if (s.min == -inf && s.max == inf) return "any " + type_name(s.field);
   std::string lo = s.min == -inf ? "" : fmt_number(s.min) + (s.min_open ? " < " : " <= ");
   std::string hi = s.max == inf ? "" : (s.max_open ? " < " : " <= ") + fmt_number(s.max);
@@ -380,6 +406,8 @@ class Loader {
       }
     }
     resolve_profile(c, raw);  // before the computed defaults: bed.length and eta_max follow from it
+    resolve_terrain(c, raw, std::filesystem::path(source_).parent_path(),
+                    [this](const std::string& sec, const std::string& key, const std::string& what) { fail(sec, key, what); });
     for (const Spec* spec : computed) compute_default(c, *spec);
     parse_choices(c);
     check_consistency(c);
@@ -561,14 +589,21 @@ class Loader {
       c.name = std::filesystem::path(source_).stem().string();
       if (c.name.empty()) c.name = "case";
     } else if (key == "column.width") {
+      if (c.has_release()) {
+        c.width = c.release_thickness;  // not used: the release is the material
+        return;
+      }
       if (c.shape != "cylinder") fail(s.section, s.key, "missing; required, " + allowed_text(s) + " — " + s.doc);
       c.width = 2.0 * c.radius;  // radius is given (else its own default fails below)
+    } else if (key == "column.height") {
+      if (!c.has_release()) fail(s.section, s.key, "missing; required, " + allowed_text(s) + " — " + s.doc);
+      c.height = c.release_thickness;  // for the defaults that follow from it (eta_max, the wall height)
     } else if (key == "column.k0") {
       c.k0 = 1.0 - std::sin(c.friction_angle * M_PI / 180.0);
     } else if (key == "bed.profile") {
       // read from bed.profile_file, if any, by resolve_profile
     } else if (key == "bed.length") {
-      if (!c.profile.empty()) return;  // its arc length (resolve_profile)
+      if (!c.profile.empty() || c.surface) return;  // its arc length (resolve_profile), a DEM's extent (resolve_terrain)
       if (c.setup == "collapse") fail(s.section, s.key, "missing; required when setup = \"collapse\", " + allowed_text(s));
       c.length = c.width;
     } else if (key == "bed.friction_angle") {
@@ -591,16 +626,17 @@ class Loader {
         c.eta_max = m.yield_stress(base) / (2.0 * 2.0 * std::sqrt(g / c.height));
       }
     } else if (key == "column.depth") {
-      if (c.dimension == 3 && c.shape == "box")
+      if (c.dimension == 3 && c.shape == "box" && !c.surface)
         fail(s.section, s.key, "missing; required when case.dimension = 3 and column.shape = \"box\", " + allowed_text(s));
       c.depth = 0.0;
     } else if (key == "column.radius") {
       if (c.shape == "cylinder") fail(s.section, s.key, "missing; required when column.shape = \"cylinder\", " + allowed_text(s));
       c.radius = 0.0;
     } else if (key == "bed.width") {
+      if (c.surface) return;  // the DEM's extent across (resolve_terrain)
       c.bed_width = c.dimension == 3 ? (c.shape == "cylinder" ? c.length : c.depth) : 0.0;
     } else if (key == "bed.side_walls") {
-      c.side_walls = c.dimension == 3 && c.shape == "box";
+      c.side_walls = c.dimension == 3 && c.shape == "box" && !c.surface;
     } else if (key == "material.pressure") {
       c.pressure = Material::defaults_of(c.material_model).pressure;
     } else if (key == "numerics.diffusion") {
@@ -609,6 +645,8 @@ class Loader {
       c.av_alpha = Material::defaults_of(c.material_model).av_alpha;
     } else if (key == "numerics.av_pairs") {
       c.av_pairs = Material::defaults_of(c.material_model).av_pairs;
+    } else if (key == "bed.surface_resample") {
+      if (!c.surface) c.surface_resample = c.particle_spacing;  // (with a DEM: resolve_terrain)
     } else if (key == "material.critical_density") {
       c.critical_density = c.density;
     } else if (key == "numerics.density") {
@@ -642,7 +680,8 @@ class Loader {
       for (const auto& [key, set] : three_d_only)
         if (set) fail("column", key, "is for 3D only; allowed: set case.dimension = 3, or leave the key out in 2D");
     }
-    if (c.dimension == 3 && c.shape == "box" && !(c.depth > 0.0))
+    const bool release = c.has_release();
+    if (c.dimension == 3 && c.shape == "box" && !release && !(c.depth > 0.0))
       fail("column", "depth", "is 0; allowed: 0 < value <= 1000 [m] (required when case.dimension = 3)");
     if (c.shape == "cylinder" && !(c.radius > 0.0))
       fail("column", "radius", "is 0; allowed: 0 < value <= 1000 [m] (required when column.shape = \"cylinder\")");
@@ -651,15 +690,21 @@ class Loader {
     const double dx = c.particle_spacing;
     double min_extent = std::min(c.width, c.height);
     if (c.dimension == 3) min_extent = std::min(min_extent, c.column_across());
-    if (dx > min_extent / 4.0)
+    if (release) {
+      if (dx > c.release_thickness / 2.0)
+        fail("numerics", "particle_spacing", fmt::format("{} m leaves fewer than 2 particles in the release's depth "
+                                                         "({} m); allowed: value <= {} m", dx, c.release_thickness,
+                                                         c.release_thickness / 2.0));
+    } else if (dx > min_extent / 4.0)
       fail("numerics", "particle_spacing", fmt::format("{} m leaves fewer than 4 particles across the column "
                                                        "({} m); allowed: value <= {} m", dx, min_extent, min_extent / 4.0));
     double cells = (c.length + c.runout_length + 2 * c.wall_height) * c.wall_height / (dx * dx);
     if (c.dimension == 3) cells *= (c.bed_width + 6 * dx) / dx;
+    if (release) cells = c.length * c.bed_width / (dx * dx) * std::ceil(2.0 * c.smoothing_ratio);  // the dummies
     if (cells > 5e7)
       fail("numerics", "particle_spacing", fmt::format("{} m would need about {:.2g} particles; allowed: at most 5e7", dx, cells));
     auto near_integer = [](double v) { return std::abs(v - std::round(v)) < 1e-6 * std::max(1.0, v); };
-    if (!near_integer(c.width / dx) || !near_integer(c.height / dx))
+    if (!release && (!near_integer(c.width / dx) || !near_integer(c.height / dx)))
       fail("numerics", "particle_spacing", fmt::format("{} m does not divide column.width = {} m and column.height = {} m "
                                                        "into whole particles", dx, c.width, c.height));
     if (c.dimension == 3 && c.shape == "box" && !near_integer(c.depth / dx))
@@ -667,7 +712,7 @@ class Loader {
     if (c.dimension == 3 && c.side_walls && !near_integer(c.bed_width / dx))
       fail("numerics", "particle_spacing", fmt::format("{} m does not divide bed.width = {} m into whole particles "
                                                        "(the side walls stand at its edges)", dx, c.bed_width));
-    if (c.setup == "collapse") {
+    if (c.setup == "collapse" && !release) {
       if (c.length < c.position + c.width)
         fail(c.profile.empty() ? "bed" : "column", c.profile.empty() ? "length" : "position",
              fmt::format("the column's base [{}, {}] m along the bed runs past the bed's end ({} m); allowed: "
@@ -767,7 +812,9 @@ class Loader {
     };
     c.setup_kind = c.setup == "simple_shear" ? Setup::simple_shear : Setup::collapse;
     c.bed_condition = condition(c.condition);
-    c.side_wall_condition = condition(c.side_condition);
+    // A DEM has no side walls; its dummies' normals lean across (z), which the solver would take for
+    // a side wall's (Solver::condition_of): they carry the bed's condition.
+    c.side_wall_condition = c.surface ? c.bed_condition : condition(c.side_condition);
     c.column_shape = c.shape == "cylinder" ? ColumnShape::cylinder : ColumnShape::box;
     c.kernel_type = parse_kernel(c.kernel);
     c.diffusion_model = parse_diffusion(c.diffusion);

@@ -2,6 +2,7 @@
 // A case: the physics and numerics of one run, loaded from TOML, validated against the schema in
 // case/schema.cpp (every key: type, unit, default, allowed range), with `--set` overrides.
 #include <array>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,6 +13,9 @@
 #include "sph/kernel.hpp"
 
 namespace gransph {
+
+class Surface;
+struct Raster;
 
 enum class Setup { collapse, simple_shear };
 enum class BedCondition { no_slip, free_slip, friction };
@@ -57,6 +61,23 @@ struct Case {
   double channel_width;         // 2D: the width W of a quasi-2D channel whose side walls grip (0: none)
   double side_wall_friction_angle;  // their friction angle δ_w
   std::string side_condition;   // their condition
+  // A DEM (3D terrain): bed.surface_file, cropped to bed.surface_window ([[xmin, ymin], [xmax,
+  // ymax]] in its map coordinates; empty: the whole raster), resampled every bed.surface_resample.
+  std::string surface_file;
+  std::vector<std::array<double, 2>> surface_window;
+  double surface_resample;
+  // [release] on a DEM: the polygon (map coordinates), the depth normal to the slope, or the
+  // sliding surface's raster (the depth then the difference of the two).
+  std::vector<std::array<double, 2>> release_polygon;
+  std::string release_polygon_file;
+  double release_depth;
+  std::string release_surface_file;
+  // Built once by the loader: the bed's surface (with a sliding surface: the lower of the two), the
+  // DEM as given (the release's top, with a sliding surface), the release's largest thickness.
+  std::shared_ptr<const Surface> surface;
+  std::shared_ptr<const Raster> release_top;
+  double release_thickness = 0;
+  bool has_release() const { return !release_polygon.empty(); }
 
   // [numerics]
   double particle_spacing, smoothing_ratio;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "case/release.hpp"
+
 namespace gransph {
 
 namespace {
@@ -48,6 +50,7 @@ Vec<Dim> in_plane(const Bed::P& d) {
 
 template <int Dim>
 Particles<Dim> build_particles(const Case& c, const Bed& bed, Domain& domain, Particles<Dim> p) {
+  if (const Surface* s = bed.surface()) return build_release<Dim>(c, *s, domain, std::move(p));  // a release on a DEM
   using V = Vec<Dim>;
   const double dx = c.particle_spacing;
   const double m = c.density * std::pow(dx, Dim);

@@ -18,8 +18,10 @@ struct Domain {
 };
 
 // The case's bed: a straight one of bed.length at bed.inclination (and a level run-out zone of
-// bed.runout_length after it), or the polyline through bed.profile.
+// bed.runout_length after it), the polyline through bed.profile, or the DEM of bed.surface_file
+// (resampled once, by the loader).
 inline Bed bed_of(const Case& c) {
+  if (c.surface) return Bed(c.surface);
   std::vector<Bed::P> world;
   if (!c.profile.empty()) {
     for (const auto& q : c.profile) world.emplace_back(q[0], q[1]);

@@ -152,7 +152,7 @@ FrameDiagnostics FrameOutput<Dim>::write_measured(const FrameDiagnostics& d, int
 
 template <int Dim>
 void FrameOutput<Dim>::write_deposit_profile(const Particles<Dim>& p, const Kernel& W) const {
-  if (simple_shear_) return;
+  if (simple_shear_ || bed_.surface()) return;  // (on a DEM: the hazard maps)
   std::string profile = "x,height\n";
   for (const auto& q : deposit_profile(p, bed_, W, dx_, gap_)) profile += fmt::format("{:.9g},{:.9g}\n", q.x, q.height);
   write_file_atomically(dir_ / "deposit_profile.csv", profile);

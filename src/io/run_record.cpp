@@ -1,8 +1,11 @@
 #include "io/run_record.hpp"
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include "bed/surface.hpp"
 #include "io/atomic_file.hpp"
 
 #ifndef GRANSPH_GIT_REVISION
@@ -58,6 +61,20 @@ void write_run_record(const std::filesystem::path& dir, const Case& c, const Run
   j["git_revision"] = git_revision();
   j["frames"] = r.frames;
   j["frame_of_reference"] = "world: x horizontal, y vertical up; the bed is inclined by bed.inclination";
+  if (const Surface* s = c.surface.get()) {
+    // The DEM's georeferencing, so that the frames, the maps and a GIS line up (bed/surface.hpp).
+    const Raster& dem = s->dem();
+    j["frame_of_reference"] = "the DEM's local world: x = easting - map_origin[0], y = elevation, z = map_origin[1] - "
+                              "northing [m], in the DEM's CRS";
+    j["georeferencing"] = {{"crs_name", dem.crs_name},
+                           {"crs_wkt", dem.crs_wkt},
+                           {"map_origin", {s->map_origin_x(), s->map_origin_y()}},
+                           {"dem_file", dem.file},
+                           {"dem_window_cells", {dem.column_offset, dem.row_offset, dem.columns, dem.rows}},
+                           {"dem_cell_size", {dem.cell_x(), dem.cell_y()}},
+                           {"mean_plane_inclination_deg", s->inclination()},
+                           {"fall_line_azimuth_deg", std::atan2(s->to_world()(0, 0), -s->to_world()(2, 0)) * 180.0 / M_PI}};
+  }
   j["p_wave_speed"] = r.p_wave_speed;
   j["smoothing_length"] = r.smoothing_length;
   j["phase_seconds"] = r.phase_seconds;

@@ -73,6 +73,9 @@ Solver<Dim>::Solver(const Case& c)
   };
   const Communicator& comm = Communicator::world();
   if (comm.parallel()) {
+    if (bed_.surface())
+      throw Error(fmt::format("a bed on a DEM (bed.surface_file) runs on one rank for now (started with {} ranks; its "
+                              "hazard maps are gathered on one): run it without mpirun", comm.size()));
     if (shear)
       throw Error(fmt::format("simple shear runs on one rank only (started with {} ranks): run it without mpirun",
                               comm.size()));

@@ -6,6 +6,7 @@ add_executable(unit_tests
   test_case.cpp
   test_bed.cpp
   test_terrain.cpp
+  test_surface.cpp
   test_diagnostics.cpp
   test_schedule.cpp
   test_slab_balance.cpp

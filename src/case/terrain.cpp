@@ -1,0 +1,224 @@
+#include "case/terrain.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "bed/raster.hpp"
+#include "bed/surface.hpp"
+
+namespace gransph {
+
+namespace {
+using Points = std::vector<std::array<double, 2>>;
+namespace fs = std::filesystem;
+
+fs::path relative_to(const fs::path& dir, const std::string& file) {
+  return fs::path(file).is_absolute() ? fs::path(file) : dir / file;
+}
+
+// x,y rows (a first line that is not two numbers is a header; blank lines and # comments skipped).
+Points read_points(const fs::path& path, const TerrainFail& fail, const char* section, const char* key) {
+  std::ifstream in(path);
+  if (!in) fail(section, key, fmt::format("cannot read \"{}\"; allowed: a CSV file of x,y rows", path.string()));
+  Points out;
+  std::string line;
+  bool first = true;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
+    double x = 0, y = 0;
+    char comma = 0, rest = 0;
+    std::istringstream ss(line);
+    const bool ok = (ss >> x >> comma >> y) && comma == ',' && !(ss >> rest) && std::isfinite(x) && std::isfinite(y);
+    if (!ok && std::exchange(first, false)) continue;
+    first = false;
+    if (!ok) fail(section, key, fmt::format("{} line {}: not x,y; allowed: two numbers [m] separated by a comma", path.string(), n));
+    out.push_back({x, y});
+  }
+  return out;
+}
+
+std::shared_ptr<const Raster> read_dem(const fs::path& path, const std::optional<MapWindow>& window,
+                                       const TerrainFail& fail, const char* section, const char* key) {
+  try {
+    return std::make_shared<const Raster>(read_raster(path, window));
+  } catch (const RasterError& e) {
+    const std::string what = e.what();
+    // A window outside the raster is the window's fault, not the file's.
+    if (window && what.find("outside the raster") != std::string::npos)
+      fail("bed", "surface_window", what + " — move or shrink the window");
+    fail(section, key, what);
+  }
+  return nullptr;
+}
+
+std::string cell_text(const Raster& r, double mx, double my) {
+  const auto [col, row] = r.cell_of(mx, my);
+  return fmt::format("cell (column {}, row {}) of \"{}\" at map ({:.6g}, {:.6g})", col + r.column_offset,
+                     row + r.row_offset, r.file, mx, my);
+}
+}  // namespace
+
+bool inside_polygon(const Points& polygon, double x, double y) {
+  bool in = false;
+  for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+    const auto& a = polygon[i];
+    const auto& b = polygon[j];
+    if ((a[1] > y) != (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) in = !in;
+  }
+  return in;
+}
+
+double predicted_layer_gap(double slope, double convexity, int layers, double dx) {
+  // In a layer the sites lie Δx apart across the lean and Δx / cos β along it; the deepest layer's
+  // spread over a bulge of curvature κ by (1 + depth κ). The widest gap: half the cell's diagonal.
+  const double c = std::cos(slope);
+  return 0.5 * std::sqrt(1.0 + 1.0 / (c * c)) * (1.0 + std::max(0.0, convexity) * layers * dx);
+}
+
+void resolve_terrain(Case& c, const toml::table& raw, const fs::path& case_dir, const TerrainFail& fail) {
+  const bool inline_polygon = raw["release"]["polygon"].node() != nullptr;
+  if (c.surface_file.empty()) {
+    for (const char* key : {"polygon", "polygon_file", "depth", "surface_file"})
+      if (raw["release"][key].node() && !(std::string(key) == "polygon" && c.release_polygon.empty()) &&
+          !(std::string(key) == "depth" && c.release_depth == 0.0) &&
+          !(std::string(key) == "polygon_file" && c.release_polygon_file.empty()) &&
+          !(std::string(key) == "surface_file" && c.release_surface_file.empty()))
+        fail("release", key, "is for a bed on a DEM; allowed: with bed.surface_file (or leave [release] out)");
+    if (!c.surface_window.empty()) fail("bed", "surface_window", "crops bed.surface_file, which is not given");
+    return;
+  }
+  if (c.dimension != 3) fail("bed", "surface_file", "is for 3D; allowed: with case.dimension = 3");
+  if (c.setup != "collapse") fail("bed", "surface_file", "is for setup = \"collapse\"");
+  // What belongs to a column on a profile.
+  const std::pair<std::string, bool> column_only[] = {
+      {"bed.profile", !c.profile.empty()},   {"bed.runout_length", c.runout_length > 0.0},
+      {"bed.front_wall", c.front_wall},      {"column.shape", c.shape != "box"},
+      {"column.depth", c.depth > 0.0},       {"column.radius", c.radius > 0.0},
+      {"column.position", c.position > 0.0}};
+  for (const auto& [full, set] : column_only)
+    if (set) {
+      const auto dot = full.find('.');
+      fail(full.substr(0, dot), full.substr(dot + 1), "is for a column on a straight bed or profile; allowed: leave it "
+                                                      "out with bed.surface_file (the material is the [release])");
+    }
+
+  // The release polygon.
+  if (inline_polygon && !c.release_polygon_file.empty())
+    fail("release", "polygon_file", "given with release.polygon; allowed: one of the two");
+  if (!c.release_polygon_file.empty())
+    c.release_polygon = read_points(relative_to(case_dir, c.release_polygon_file), fail, "release", "polygon_file");
+  const char* pkey = c.release_polygon_file.empty() ? "polygon" : "polygon_file";
+  if (c.release_polygon.empty())
+    fail("release", "polygon", "missing; required with bed.surface_file: the release area [[x, y], ...] in the DEM's "
+                               "map coordinates");
+  if (c.release_polygon.size() < 3)
+    fail("release", pkey, fmt::format("has {} points; allowed: at least 3", c.release_polygon.size()));
+  const bool by_depth = c.release_depth > 0.0, by_surface = !c.release_surface_file.empty();
+  if (by_depth == by_surface)
+    fail("release", by_depth ? "surface_file" : "depth",
+         by_depth ? "given with release.depth; allowed: one of the two"
+                  : "missing; allowed: release.depth > 0 [m] (normal to the slope), or release.surface_file");
+
+  // The DEM, cropped.
+  std::optional<MapWindow> window;
+  if (!c.surface_window.empty()) {
+    if (c.surface_window.size() != 2)
+      fail("bed", "surface_window", fmt::format("has {} points; allowed: [[xmin, ymin], [xmax, ymax]]", c.surface_window.size()));
+    window = MapWindow{c.surface_window[0][0], c.surface_window[0][1], c.surface_window[1][0], c.surface_window[1][1]};
+  }
+  std::shared_ptr<const Raster> dem = read_dem(relative_to(case_dir, c.surface_file), window, fail, "bed", "surface_file");
+  std::shared_ptr<const Raster> bed = dem;
+  if (by_surface) {
+    auto slide = read_dem(relative_to(case_dir, c.release_surface_file), window, fail, "release", "surface_file");
+    if (slide->columns != dem->columns || slide->rows != dem->rows || slide->geotransform != dem->geotransform)
+      fail("release", "surface_file", fmt::format("its grid ({} × {} cells from map ({}, {}), {} m) is not "
+                                                  "bed.surface_file's ({} × {} from ({}, {}), {} m); allowed: the same "
+                                                  "cells (gdalwarp -te ... -tr ... onto the DEM's grid)",
+                                                  slide->columns, slide->rows, slide->geotransform[0],
+                                                  slide->geotransform[3], slide->cell_x(), dem->columns, dem->rows,
+                                                  dem->geotransform[0], dem->geotransform[3], dem->cell_x()));
+    // The bed: the sliding surface under the release where it lies below the ground; the ground
+    // elsewhere (the material outside the release is bed).
+    auto lower = std::make_shared<Raster>(*dem);
+    for (int row = 0; row < lower->rows; ++row)
+      for (int col = 0; col < lower->columns; ++col) {
+        const std::size_t k = static_cast<std::size_t>(row) * lower->columns + col;
+        if (!std::isnan(slide->z[k]) && inside_polygon(c.release_polygon, lower->centre_x(col), lower->centre_y(row)))
+          lower->z[k] = std::min(lower->z[k], slide->z[k]);
+      }
+    bed = lower;
+    c.release_top = dem;
+  }
+  const Raster& r = *dem;
+  // The polygon on the raster, over cells with data.
+  const double x_end = r.geotransform[0] + r.columns * r.cell_x(), y_end = r.geotransform[3] - r.rows * r.cell_y();
+  for (std::size_t k = 0; k < c.release_polygon.size(); ++k) {
+    const auto& q = c.release_polygon[k];
+    if (!(q[0] >= r.geotransform[0] && q[0] <= x_end && q[1] >= y_end && q[1] <= r.geotransform[3]))
+      fail("release", pkey, fmt::format("point {} ({:.6g}, {:.6g}) lies outside the DEM{} [[{:.6g}, {:.6g}], [{:.6g}, "
+                                        "{:.6g}]]; allowed: a polygon inside it", k + 1, q[0], q[1],
+                                        window ? "'s window" : "", r.geotransform[0], y_end, x_end, r.geotransform[3]));
+  }
+  double thickness = c.release_depth, cells_inside = 0;
+  for (int row = 0; row < r.rows; ++row)
+    for (int col = 0; col < r.columns; ++col) {
+      const double mx = r.centre_x(col), my = r.centre_y(row);
+      if (!inside_polygon(c.release_polygon, mx, my)) continue;
+      ++cells_inside;
+      if (std::isnan(r.at(col, row)) || std::isnan(bed->at(col, row)))
+        fail("release", pkey, fmt::format("covers {}, which has no data; allowed: a release over cells with data — "
+                                          "move the polygon off it, or fill the DEM (gdal_fillnodata.py)",
+                                          cell_text(r, mx, my)));
+      if (by_surface) thickness = std::max(thickness, r.at(col, row) - bed->at(col, row));
+    }
+  if (cells_inside == 0)
+    fail("release", pkey, "holds no cell centre of the DEM; allowed: a polygon at least a cell wide");
+  if (by_surface && !(thickness > 0.0))
+    fail("release", "surface_file", "lies nowhere below bed.surface_file inside release.polygon: nothing to release");
+  c.release_thickness = thickness;
+
+  // The surface, resampled in its mean plane's frame.
+  if (!raw["bed"]["surface_resample"].node()) c.surface_resample = c.particle_spacing;
+  try {
+    c.surface = std::make_shared<const Surface>(bed, c.surface_resample);
+  } catch (const RasterError& e) {
+    fail("bed", "surface_file", e.what());
+  }
+  const Surface& s = *c.surface;
+  if (by_surface) c.release_thickness *= std::cos(s.inclination() * M_PI / 180.0);  // normal to the mean plane
+  // Given too (a resolved case read back), bed.inclination, length and width must be the surface's.
+  const std::pair<const char*, double> implied[] = {
+      {"inclination", s.inclination()}, {"length", (s.nx() - 1) * s.spacing()}, {"width", (s.nz() - 1) * s.spacing()}};
+  for (const auto& [k, v] : implied)
+    if (const toml::node* n = raw["bed"][k].node(); n && !(std::abs(n->value_or(0.0) - v) <= 1e-9 * std::max(1.0, v)))
+      fail("bed", k, fmt::format("is set by bed.surface_file ({:.10g}); allowed: leave it out with a DEM", v));
+  c.inclination = s.inclination();
+  c.length = (s.nx() - 1) * s.spacing();
+  c.bed_width = (s.nz() - 1) * s.spacing();
+  if (c.inclination > 80.0)
+    fail("bed", "surface_file", fmt::format("its mean plane falls at {:.3g} deg; allowed: at most 80", c.inclination));
+  // A slope the dummy layers can follow: in each layer no gap over 0.85 Δx (as on a profile).
+  const int layers = static_cast<int>(std::ceil(2.0 * c.smoothing_ratio - 1e-9));
+  for (int k = 0; k < s.nz(); ++k)
+    for (int i = 0; i < s.nx(); ++i) {
+      if (std::isnan(s.node_y(i, k))) continue;
+      const double beta = s.node_slope(i, k), kappa = s.node_convexity(i, k);
+      const double gap = predicted_layer_gap(beta, kappa, layers, c.particle_spacing);
+      if (gap > 0.85) {
+        const Eigen::Vector2d m = s.map_of(Eigen::Vector3d(s.x0() + i * s.spacing(), s.node_y(i, k), s.z0() + k * s.spacing()));
+        fail("bed", "surface_file",
+             fmt::format("the boundary cannot follow the ground at {}: it leans {:.3g} deg against the mean plane "
+                         "({:.3g} deg) and bulges with a radius of {:.3g} m, which opens gaps of {:.2f} Δx between the "
+                         "dummy particles (allowed: 0.85 Δx); fix: crop bed.surface_window to the slope the material "
+                         "runs on, smooth the ground with a coarser bed.surface_resample, or refine "
+                         "numerics.particle_spacing", cell_text(r, m.x(), m.y()), beta * 180.0 / M_PI, c.inclination,
+                         kappa > 0 ? 1.0 / kappa : INFINITY, gap));
+      }
+    }
+}
+
+}  // namespace gransph
