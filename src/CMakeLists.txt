@@ -26,6 +26,7 @@ add_library(gransph_solver STATIC
   io/vtu_writer.cpp
   io/output_folder.cpp
   io/frame_output.cpp
+  io/hazard_maps.cpp
   io/run_record.cpp
   io/paraview_script.cpp
   parallel/communicator.cpp

@@ -77,6 +77,7 @@ struct Case {
   std::shared_ptr<const Surface> surface;
   std::shared_ptr<const Raster> release_top;
   double release_thickness = 0;
+  double release_volume = 0;  // from the rasters: the polygon's area × the mean vertical thickness over its cells [m³]
   bool has_release() const { return !release_polygon.empty(); }
 
   // [numerics]

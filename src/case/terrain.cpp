@@ -201,6 +201,25 @@ void resolve_terrain(Case& c, const toml::table& raw, const fs::path& case_dir, 
   c.bed_width = (s.nz() - 1) * s.spacing();
   if (c.inclination > 80.0)
     fail("bed", "surface_file", fmt::format("its mean plane falls at {:.3g} deg; allowed: at most 80", c.inclination));
+  // The release's volume from the rasters: the polygon's map area times the mean vertical thickness
+  // over the DEM cells inside it (between the two rasters, or release.depth over the normal's
+  // vertical part).
+  double area = 0, thickness_sum = 0;
+  for (std::size_t i = 0, j = c.release_polygon.size() - 1; i < c.release_polygon.size(); j = i++)
+    area += (c.release_polygon[j][0] - c.release_polygon[i][0]) * (c.release_polygon[j][1] + c.release_polygon[i][1]);
+  area = 0.5 * std::abs(area);
+  for (int row = 0; row < r.rows; ++row)
+    for (int col = 0; col < r.columns; ++col) {
+      const double mx = r.centre_x(col), my = r.centre_y(row);
+      if (!inside_polygon(c.release_polygon, mx, my)) continue;
+      double vertical = r.at(col, row) - bed->at(col, row);
+      if (!by_surface) {
+        const Eigen::Vector3d f = s.frame_of_world(Eigen::Vector3d(mx - s.map_origin_x(), r.at(col, row), s.map_origin_y() - my));
+        vertical = c.release_depth / (s.to_world() * s.normal_at(f.x(), f.z())).y();
+      }
+      thickness_sum += vertical;
+    }
+  c.release_volume = area * thickness_sum / cells_inside;
   // A slope the dummy layers can follow: in each layer no gap over 0.85 Δx (as on a profile).
   const int layers = static_cast<int>(std::ceil(2.0 * c.smoothing_ratio - 1e-9));
   for (int k = 0; k < s.nz(); ++k)

@@ -33,6 +33,8 @@ FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Particle
                               const Material& material)
     : FrameOutput(c, dir, W, material) {
   initial_front_ = front_position(initial, bed_, dx_, gap_, front_geometry_);
+  if constexpr (Dim == 3)
+    if (const Surface* s = bed_.surface()) hazard_ = std::make_unique<HazardMaps>(*s, dx_, initial, c.release_volume);
 }
 
 template <int Dim>
@@ -49,7 +51,7 @@ FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Kernel& 
       // Flowing: faster than twice the speed the case calls rest, so that particles jittering
       // about rest do not count and the flowing set empties as the run comes to rest.
       stress_free_(stress_free_test(material, 2.0 * c.rest_speed)),
-      pvd_(dir / (c.name + ".pvd")) {}
+      pvd_(dir / (c.name + ".pvd")) {}  // (on a DEM the hazard maps need the initial particles: above)
 
 template <int Dim>
 void FrameOutput<Dim>::continue_from(const Checkpoint<Dim>& ck) {
@@ -88,7 +90,14 @@ FrameDiagnostics FrameOutput<Dim>::write(const Particles<Dim>& p, double time, i
     write_vtu(dir_ / "frames" / (frame + ".vtu"), p, {time, dx_, bed_});
     pvd_.add(time, "frames/" + frame + ".vtu");
   }
-  const FrameDiagnostics d = measure(p, bed_, time, dx_, gap_, initial_front_, stress_free_, front_geometry_);
+  FrameDiagnostics d = measure(p, bed_, time, dx_, gap_, initial_front_, stress_free_, front_geometry_);
+  if constexpr (Dim == 3)
+    if (hazard_) {
+      // On a DEM the travel is the 3D one, from the release's crown (io/hazard_maps.hpp).
+      const BulkExtent bulk = gransph::bulk_of(gransph::bulk_runs(p, bed_, gap_, front_geometry_), gap_);
+      const HazardMaps::Travel t = hazard_->sample(p, time, bulk.begin, bulk.end);
+      d.horizontal_travel = t.horizontal, d.travel_angle = t.angle;
+    }
   append_row(d);
   if (simple_shear_) {
     const ShearDiagnostics s = measure_shear(p, shear_rate_ * time);
@@ -152,6 +161,7 @@ FrameDiagnostics FrameOutput<Dim>::write_measured(const FrameDiagnostics& d, int
 
 template <int Dim>
 void FrameOutput<Dim>::write_deposit_profile(const Particles<Dim>& p, const Kernel& W) const {
+  if (hazard_) hazard_->write(dir_ / "maps");
   if (simple_shear_ || bed_.surface()) return;  // (on a DEM: the hazard maps)
   std::string profile = "x,height\n";
   for (const auto& q : deposit_profile(p, bed_, W, dx_, gap_)) profile += fmt::format("{:.9g},{:.9g}\n", q.x, q.height);

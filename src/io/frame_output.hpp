@@ -5,12 +5,15 @@
 // rank in frames/<name>_NNNNNN/: every rank writes its piece (write_piece), then — once all pieces
 // are there — rank 0 the pvtu, the pvd and the tables (write with `pieces` = the rank count).
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 
 #include "case/case.hpp"
 #include "diagnostics/diagnostics.hpp"
 #include "io/checkpoint.hpp"
+#include "io/hazard_maps.hpp"
 #include "io/vtu_writer.hpp"
 
 namespace gransph {
@@ -50,7 +53,10 @@ class FrameOutput {
   FramePartial partial(const Particles<Dim>& owned, const BulkExtent& bulk) const;
   FrameDiagnostics diagnostics(const FramePartial& all, const BulkExtent& bulk, double time) const;
   FrameDiagnostics write_measured(const FrameDiagnostics& d, int pieces);
+  // At the end: deposit_profile.csv, or on a DEM the hazard maps (maps/*.tif).
   void write_deposit_profile(const Particles<Dim>& p, const Kernel& W) const;
+  // On a DEM, the hazard maps' figures for run.json (empty otherwise).
+  std::map<std::string, double> hazard_summary() const { return hazard_ ? hazard_->summary() : std::map<std::string, double>{}; }
 
   int frames() const { return frames_; }  // written so far (the next VTU's number)
   double seconds() const { return seconds_; }  // wall time spent writing frames
@@ -70,6 +76,7 @@ class FrameOutput {
   FrontGeometry front_geometry_;
   double initial_front_;
   StressFreeTest stress_free_;
+  std::unique_ptr<HazardMaps> hazard_;  // on a DEM (3D): sampled at every frame
   PvdFile pvd_;
   std::string diagnostics_csv_{diagnostics_header}, shear_csv_{shear_header};
   int frames_ = 0;

@@ -61,6 +61,12 @@ void write_run_record(const std::filesystem::path& dir, const Case& c, const Run
   j["git_revision"] = git_revision();
   j["frames"] = r.frames;
   j["frame_of_reference"] = "world: x horizontal, y vertical up; the bed is inclined by bed.inclination";
+  if (!r.hazard_maps.empty()) {
+    nlohmann::json h = nlohmann::json::object();
+    for (const auto& [k, v] : r.hazard_maps) h[k] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    h["files"] = {"maps/max_flow_height.tif", "maps/max_speed.tif", "maps/deposit_depth.tif", "maps/arrival_time.tif"};
+    j["hazard_maps"] = h;
+  }
   if (const Surface* s = c.surface.get()) {
     // The DEM's georeferencing, so that the frames, the maps and a GIS line up (bed/surface.hpp).
     const Raster& dem = s->dem();

@@ -129,6 +129,7 @@ RunRecord record_of(const std::string& status, const RunResult& result, const So
   r.rank_phase_seconds = result.rank_phase_seconds, r.rank_communication_seconds = result.rank_communication_seconds;
   r.rank_peak_rss_bytes = result.rank_peak_rss_bytes;
   r.rank_particles = result.rank_particles, r.rank_ghosts = result.rank_ghosts;
+  r.hazard_maps = output.hazard_summary();
   return r;
 }
 

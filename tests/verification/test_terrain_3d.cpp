@@ -12,6 +12,7 @@
 #include "bed/raster.hpp"
 #include "case/case.hpp"
 #include "diagnostics/diagnostics.hpp"
+#include "io/hazard_maps.hpp"
 #include "solver/solver.hpp"
 
 using namespace gransph;
@@ -107,6 +108,8 @@ particle_spacing = {}
   const Case c_line = load_case_from_string(straight, (dir / "straight.toml").string());
   Solver<3> s_dem(c_dem);
   Solver<3> s_line(c_line);
+  HazardMaps maps(*s_dem.bed().surface(), dx, s_dem.particles(), c_dem.release_volume);
+  maps.sample(s_dem.particles(), 0.0, -1e9, 1e9);
   REQUIRE(s_dem.particles().n_material == s_line.particles().n_material);  // 8 × 5 × 8
   run_to(s_dem, end);
   run_to(s_line, end);
@@ -138,4 +141,29 @@ particle_spacing = {}
   CHECK(f_dem == Approx(f_line).epsilon(0.03));
   CHECK(rms < 2.0 * dx);
   CHECK(f_line > W + 2 * dx);  // it flowed
+
+  // The hazard maps (io/hazard_maps.hpp): on the DEM's grid, georeferenced as it is; the deposit
+  // integrates to the release's volume from the rasters (W × D × H here) within 2 %.
+  const double gap_dem = s_dem.kernel().support();
+  const BulkExtent bulk = bulk_of(bulk_runs(s_dem.particles(), s_dem.bed(), gap_dem), gap_dem);
+  const HazardMaps::Travel travel = maps.sample(s_dem.particles(), end, bulk.begin, bulk.end);
+  const auto figures = maps.write(dir / "maps");
+  INFO("release " << figures.at("release_volume_m3") << " m³, deposit " << figures.at("deposit_volume_m3")
+                  << " m³; travel angle " << travel.angle << " deg over " << travel.horizontal << " m");
+  CHECK(figures.at("release_volume_m3") == Approx(W * D * H).epsilon(1e-3));
+  CHECK(figures.at("deposit_to_release_volume") == Approx(1.0).epsilon(0.02));
+  // From the crown to the farthest point: steeper than the plane (the crown stands above it), less
+  // steep than the bed's 30° friction.
+  CHECK(travel.angle > theta);
+  CHECK(travel.angle < 30.0);
+  const Raster deposit = read_raster(dir / "maps" / "deposit_depth.tif");
+  CHECK(deposit.columns == r.columns);
+  CHECK(deposit.geotransform == r.geotransform);
+  double integral = 0;
+  for (double v : deposit.z) integral += std::isnan(v) ? 0.0 : v * 1e-4;
+  CHECK(integral == Approx(figures.at("deposit_volume_m3")).epsilon(1e-5));  // (Float32)
+  const Raster arrival = read_raster(dir / "maps" / "arrival_time.tif");
+  double latest = 0;
+  for (double v : arrival.z) latest = std::isnan(v) ? latest : std::max(latest, v);
+  CHECK(latest == Approx(end));  // sampled twice here: at 0 and at the end
 }
