@@ -30,5 +30,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
+# The real-DEM case's GeoTIFF, cropped from Debian's copy of the USGS grid (not kept in the repository).
+if [ ! -f "$here/cases/terrain/jacksboro_dem.tif" ]; then
+  /usr/bin/python3 "$here/scripts/jacksboro_dem.py" "$here/cases/terrain/jacksboro_dem.tif"
+fi
+
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j "$(nproc)"
