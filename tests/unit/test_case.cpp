@@ -144,6 +144,16 @@ TEST_CASE("the shipped cases load", "[case]") {
     const Case c = load_case(std::string(GRANSPH_SOURCE_DIR) + "/cases/" + name + ".toml");
     CHECK(c.name == std::filesystem::path(name).filename().string());
   }
+  // The real-DEM case reads the GeoTIFF scripts/jacksboro_dem.py makes at set-up.
+  const std::string dem_case = std::string(GRANSPH_SOURCE_DIR) + "/cases/terrain/jacksboro_landslide.toml";
+  if (std::filesystem::exists(std::string(GRANSPH_SOURCE_DIR) + "/cases/terrain/jacksboro_dem.tif")) {
+    const Case c = load_case(dem_case);
+    CHECK(c.surface != nullptr);
+    CHECK(c.release_volume > 1e4);
+    CHECK(c.release_volume < 1e5);
+  } else {
+    WARN("cases/terrain/jacksboro_dem.tif is missing (scripts/jacksboro_dem.py makes it): its case not loaded");
+  }
 }
 
 TEST_CASE("messages echo hostile keys and values printable and short", "[case]") {
