@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 
 #include "bed/bed.hpp"
 #include "bed/raster.hpp"
@@ -121,9 +122,29 @@ TEST_CASE("dummy layers follow a curved DEM along its normal: no two closer than
   Domain d{};
   const Particles<3> p = build_particles<3>(c, bed, d);
   std::vector<Vec<3>> dummies(p.x.begin() + static_cast<long>(p.n_material), p.x.end());
+  // The dummies in buckets of Δx: every pair closer than Δx lies in neighbouring buckets.
+  std::map<std::array<long, 3>, std::vector<Vec<3>>> buckets;
+  auto bucket = [&](const Vec<3>& x) {
+    return std::array<long, 3>{std::lround(std::floor(x.x() / dx)), std::lround(std::floor(x.y() / dx)),
+                               std::lround(std::floor(x.z() / dx))};
+  };
+  for (const auto& x : dummies) buckets[bucket(x)].push_back(x);
+  // The nearest dummy to q (∞ beyond Δx), x itself left out.
+  auto nearest_to = [&](const Vec<3>& q, const Vec<3>* self) {
+    const auto b = bucket(q);
+    double best = std::numeric_limits<double>::infinity();
+    for (long i = -1; i <= 1; ++i)
+      for (long j = -1; j <= 1; ++j)
+        for (long k = -1; k <= 1; ++k) {
+          auto it = buckets.find({b[0] + i, b[1] + j, b[2] + k});
+          if (it == buckets.end()) continue;
+          for (const auto& y : it->second)
+            if (!self || y != *self) best = std::min(best, (y - q).norm());
+        }
+    return best;
+  };
   double min_apart = 1e9;
-  for (std::size_t i = 0; i < dummies.size(); ++i)
-    for (std::size_t j = i + 1; j < dummies.size(); ++j) min_apart = std::min(min_apart, (dummies[i] - dummies[j]).norm());
+  for (const auto& x : dummies) min_apart = std::min(min_apart, nearest_to(x, &x));
   // Every point of each layer's sheet (at the layers' depths along the normal, sampled every Δx/4
   // away from the edges) has a dummy within the gap; and the band between the sheets.
   const Surface& s = *bed.surface();
@@ -135,8 +156,7 @@ TEST_CASE("dummy layers follow a curved DEM along its normal: no two closer than
       const Eigen::Vector3d foot(x, s.surface_y(x, zz), zz), n = s.normal_at(x, zz);
       for (double depth = 0.5 * dx; depth < d.boundary_layers * dx; depth += 0.25 * dx) {
         const Vec<3> q = foot - depth * n;
-        double nearest = 1e9;
-        for (const auto& y : dummies) nearest = std::min(nearest, (y - q).norm());
+        const double nearest = nearest_to(q, nullptr);
         band_gap = std::max(band_gap, nearest);
         if (std::abs(std::fmod(depth - 0.5 * dx, dx)) < 1e-9) sheet_gap = std::max(sheet_gap, nearest);
       }
