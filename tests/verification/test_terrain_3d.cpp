@@ -73,7 +73,7 @@ TEST_CASE("a DEM of an inclined plane gives the straight bed's 3D result", "[ver
   const double rear = -0.28;  // x' of the release's upslope edge
   const double e_a = ec + rear * std::cos(th), e_b = ec + (rear + W) * std::cos(th);
   const double n_a = nc - 0.5 * D, n_b = nc + 0.5 * D;
-  const double end = 0.6;  // at rest from 0.5 s (a creep of a few mm/s at the edges)
+  const double end = 0.6;  // the front still from 0.5 s to 0.75 s (some particles creep at up to 4.5 cm/s)
   const std::string on_dem = common(end) + fmt::format(R"(
 [bed]
 surface_file = "{}"
