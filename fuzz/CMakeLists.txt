@@ -14,8 +14,10 @@ find_package(fmt REQUIRED)
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 
 set(src ${CMAKE_CURRENT_SOURCE_DIR}/../src)
-add_executable(fuzz_case fuzz_case.cpp ${src}/case/case.cpp ${src}/material/drucker_prager.cpp ${src}/material/diffusion.cpp
-                         ${src}/sph/kernel.cpp)
+find_package(GDAL REQUIRED)
+add_executable(fuzz_case fuzz_case.cpp ${src}/case/case.cpp ${src}/case/terrain.cpp ${src}/material/material.cpp
+                         ${src}/material/drucker_prager.cpp ${src}/material/mu_i.cpp ${src}/material/diffusion.cpp
+                         ${src}/sph/kernel.cpp ${src}/bed/raster.cpp ${src}/bed/surface.cpp ${src}/io/atomic_file.cpp)
 target_include_directories(fuzz_case PRIVATE ${src} ${TOMLPP_INCLUDE_DIR})
 target_compile_definitions(fuzz_case PRIVATE TOML_HEADER_ONLY=1)
 # Known toml++ 3.3.0 (Debian 12) bugs, excluded so the fuzzer can look for ours:
@@ -24,4 +26,4 @@ target_compile_definitions(fuzz_case PRIVATE TOML_HEADER_ONLY=1)
 target_compile_options(fuzz_case PRIVATE -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
                                          -fno-sanitize-recover=undefined -fno-sanitize=unreachable)
 target_link_options(fuzz_case PRIVATE -fsanitize=fuzzer,address,undefined)
-target_link_libraries(fuzz_case PRIVATE Eigen3::Eigen fmt::fmt)
+target_link_libraries(fuzz_case PRIVATE Eigen3::Eigen fmt::fmt GDAL::GDAL)
