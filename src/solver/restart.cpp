@@ -15,6 +15,16 @@ namespace gransph {
 namespace fs = std::filesystem;
 
 namespace {
+// Neither slot of `dir` could be used: none there, or each one's problem named.
+[[noreturn]] void no_usable_checkpoint(const fs::path& dir, const std::vector<std::string>& problems) {
+  if (problems.empty())
+    throw Error("cannot restart: " + dir.string() + " holds no checkpoint (" +
+                checkpoint_path(dir, 0).filename().string() + " or " + checkpoint_path(dir, 1).filename().string() +
+                ")");
+  std::string all;
+  for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
+  throw Error("cannot restart: no usable checkpoint: " + all);
+}
 
 template <int Dim>
 RestartPoint<Dim> load_newest_checkpoint(const fs::path& dir, const Case& c,
@@ -34,15 +44,7 @@ RestartPoint<Dim> load_newest_checkpoint(const fs::path& dir, const Case& c,
       problems.push_back(e.what());
     }
   }
-  if (valid.empty()) {
-    if (problems.empty())
-      throw Error("cannot restart: " + dir.string() + " holds no checkpoint (" +
-                  checkpoint_path(dir, 0).filename().string() + " or " + checkpoint_path(dir, 1).filename().string() +
-                  ")");
-    std::string all;
-    for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
-    throw Error("cannot restart: no usable checkpoint: " + all);
-  }
+  if (valid.empty()) no_usable_checkpoint(dir, problems);
   std::size_t best = 0;
   for (std::size_t i = 1; i < valid.size(); ++i)
     if (valid[i].ck.steps > valid[best].ck.steps) best = i;
@@ -132,13 +134,7 @@ RestartPoint<Dim> load_over_ranks(const fs::path& dir, const Case& c,
     }
     problems.push_back(error);
   }
-  if (problems.empty())
-    throw Error("cannot restart: " + dir.string() + " holds no checkpoint (" +
-                checkpoint_path(dir, 0).filename().string() + " or " + checkpoint_path(dir, 1).filename().string() +
-                ")");
-  std::string all;
-  for (const auto& p : problems) all += (all.empty() ? "" : "; ") + p;
-  throw Error("cannot restart: no usable checkpoint: " + all);
+  no_usable_checkpoint(dir, problems);
 }
 
 }  // namespace
