@@ -438,30 +438,12 @@ class Loader {
     return out;
   }
 
-  // bed.profile_file: x,y rows (a first line that is not two numbers is a header), relative to the
-  // case file's folder.
+  // bed.profile_file, relative to the case file's folder (case/terrain.hpp reads it).
   Points read_profile(const std::string& file) const {
     namespace fs = std::filesystem;
     const fs::path path = fs::path(file).is_absolute() ? fs::path(file) : fs::path(source_).parent_path() / file;
-    std::ifstream in(path);
-    if (!in) fail("bed", "profile_file", "cannot read \"" + printable(path.string()) + "\"; allowed: a CSV file of x,y rows");
-    Points out;
-    std::string line;
-    bool first = true;  // the first line that is not blank or a comment may be a header
-    for (int n = 1; std::getline(in, line); ++n) {
-      if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-      double x = 0, y = 0;
-      char comma = 0, rest = 0;
-      std::istringstream ss(line);
-      const bool ok = (ss >> x >> comma >> y) && comma == ',' && !(ss >> rest) && std::isfinite(x) && std::isfinite(y);
-      if (!ok && std::exchange(first, false)) continue;  // a header
-      first = false;
-      if (!ok)
-        fail("bed", "profile_file", fmt::format("{} line {}: \"{}\" is not x,y; allowed: two numbers [m] separated by a "
-                                                "comma", printable(path.string()), n, printable(line)));
-      out.push_back({x, y});
-    }
-    return out;
+    return read_points(path, [this](const std::string& s, const std::string& k, const std::string& what) { fail(s, k, what); },
+                       "bed", "profile_file");
   }
 
   // The bed's inclination under the middle of the column [deg]: bed.inclination, or on a profile

@@ -20,7 +20,8 @@ fs::path relative_to(const fs::path& dir, const std::string& file) {
   return fs::path(file).is_absolute() ? fs::path(file) : dir / file;
 }
 
-// x,y rows (a first line that is not two numbers is a header; blank lines and # comments skipped).
+}  // namespace
+
 Points read_points(const fs::path& path, const TerrainFail& fail, const char* section, const char* key) {
   std::ifstream in(path);
   if (!in) fail(section, key, fmt::format("cannot read \"{}\"; allowed: a CSV file of x,y rows", path.string()));
@@ -40,6 +41,8 @@ Points read_points(const fs::path& path, const TerrainFail& fail, const char* se
   }
   return out;
 }
+
+namespace {
 
 std::shared_ptr<const Raster> read_dem(const fs::path& path, const std::optional<MapWindow>& window,
                                        const TerrainFail& fail, const char* section, const char* key) {

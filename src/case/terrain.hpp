@@ -20,6 +20,11 @@ using TerrainFail = std::function<void(const std::string& section, const std::st
 // bed.inclination, bed.length and bed.width from the surface. No DEM: refuses release keys.
 void resolve_terrain(Case& c, const toml::table& raw, const std::filesystem::path& case_dir, const TerrainFail& fail);
 
+// x,y rows [m] of a CSV file (a first line that is not two numbers is a header; blank lines and #
+// comments skipped): bed.profile_file, release.polygon_file. Errors through fail(section, key, …).
+std::vector<std::array<double, 2>> read_points(const std::filesystem::path& path, const TerrainFail& fail,
+                                               const char* section, const char* key);
+
 // Even–odd test of a map point against a polygon.
 bool inside_polygon(const std::vector<std::array<double, 2>>& polygon, double x, double y);
 
