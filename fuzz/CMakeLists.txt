@@ -15,7 +15,7 @@ find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 
 set(src ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 find_package(GDAL REQUIRED)
-add_executable(fuzz_case fuzz_case.cpp ${src}/case/case.cpp ${src}/case/terrain.cpp ${src}/material/material.cpp
+add_executable(fuzz_case fuzz_case.cpp ${src}/case/loader.cpp ${src}/case/schema.cpp ${src}/case/checks.cpp ${src}/case/terrain.cpp ${src}/material/material.cpp
                          ${src}/material/drucker_prager.cpp ${src}/material/mu_i.cpp ${src}/material/diffusion.cpp
                          ${src}/sph/kernel.cpp ${src}/bed/raster.cpp ${src}/bed/surface.cpp ${src}/io/atomic_file.cpp)
 target_include_directories(fuzz_case PRIVATE ${src} ${TOMLPP_INCLUDE_DIR})

@@ -10,7 +10,9 @@ add_library(gransph_solver STATIC
   material/mu_i.cpp
   material/diffusion.cpp
   particles/particles.cpp
-  case/case.cpp
+  case/loader.cpp
+  case/schema.cpp
+  case/checks.cpp
   case/geometry.cpp
   case/terrain.cpp
   case/release.cpp

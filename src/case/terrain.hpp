@@ -1,5 +1,5 @@
 #pragma once
-// The loader's part for 3D terrain (case/case.cpp calls it): bed.surface_file read through GDAL,
+// The loader's part for 3D terrain (case/loader.cpp calls it): bed.surface_file read through GDAL,
 // cropped and resampled once into the case's Surface, and the [release] checked against it — what
 // only the rasters can tell: a window outside the raster, no data under the release, a slope the
 // dummy layers cannot follow. Every error names the key, the cell and the fix.
