@@ -17,6 +17,9 @@ add_library(gransph_solver STATIC
   case/terrain.cpp
   case/release.cpp
   solver/solver.cpp
+  solver/boundary.cpp
+  solver/stress.cpp
+  solver/momentum.cpp
   solver/run.cpp
   solver/schedule.cpp
   solver/interrupts.cpp

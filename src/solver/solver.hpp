@@ -94,7 +94,6 @@ class Solver {
   // Per particle, whether it is a ghost (nullptr: no ghosts). The phases compute owned particles
   // only: a ghost's values come from its owner.
   const std::uint8_t* ghosts() const { return slabs_ ? slabs_->ghost().data() : nullptr; }
-  const Case& case_() const { return case_data_; }
   const Material& material() const { return material_; }
   const Kernel& kernel() const { return kernel_; }
   const Domain& domain() const { return domain_; }
@@ -161,7 +160,7 @@ class Solver {
   void (Solver::*driver_)(double);
   BedCondition condition_, side_condition_;
   V gravity_;
-  double c_p_, h_, dx_, rho0_, tan_bed_friction_;
+  double c_p_, h_, rho0_, tan_bed_friction_;
   bool corrected_gradient_, summation_density_;
   mutable std::string held_error_;  // under MPI: fail()'s message until the next reduction
   double busy_at_migrate_ = 0.0;    // under MPI: timers_.total() at the last migration

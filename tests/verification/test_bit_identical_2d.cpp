@@ -11,7 +11,11 @@
 // tests/unit/test_drucker_prager.cpp holds it to the 3D update of the same state; the 5 mm Bui
 // column's frames at C_cfl = 0.2 stay identical in every bit over their first 0.01 s), and once more
 // when that update came to carry √J₂ from one sub-step to the next and to multiply by 1/√3 and
-// 1/(√3 G) in place of dividing (round-off only; the same unit test holds it).
+// 1/(√3 G) in place of dividing (round-off only; the same unit test holds it). Issue 26 wrote each
+// pair formula once for the scalar and the two-lane loops (solver/pair_terms.hpp): the scalar loop's
+// Eigen m_b ((σ_a/ρ_a² + σ_b/ρ_b²) ∇W) folded m_b into the matrix before the product, a rounding the
+// lanes never had; both now round as the lanes did (round-off only; simple shear, which has no
+// momentum sum, keeps its hashes).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -92,19 +96,19 @@ void check_variants(const std::vector<Variant>& variants, const Overrides& prefi
 // Coarse spacings keep each variant to a second or two; 600 steps pass six reorders.
 std::vector<Variant> variants_2d() {
   return {
-      {"inclined_collapse.toml", {}, 600, 0x232a11bf6dd1291cull, 0xcf77f6a4d93f8c3dull},
+      {"inclined_collapse.toml", {}, 600, 0x36af00fd465a28f9ull, 0xbbbf4f85eec19f0eull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "friction"},
-                                  {"numerics.diffusion", "none"}}, 600, 0x332c9a576a9a4c70ull, 0x5cbb8221cb38c260ull},
+                                  {"numerics.diffusion", "none"}}, 600, 0xd29300dfe88942d2ull, 0x4fb8b94097e9dbc2ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "free-slip"},
                                   {"numerics.diffusion", "artificial_viscosity"}, {"numerics.kernel", "wendland_c2"}},
-       600, 0x40d762bf0735101dull, 0xd69c901becc43633ull},
+       600, 0x9ca6092daf28f3baull, 0x3c3fc65a330b89efull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"numerics.density", "continuity"},
                                   {"numerics.velocity_gradient", "standard"}, {"numerics.diffusion", "mc"},
                                   {"numerics.stress_diffusion", "0.1"}, {"material.cohesion", "200"}},
-       600, 0xb3a538fd6f2584abull, 0x917684a61d88c879ull},
-      {"column_collapse_bui2008.toml", {{"numerics.particle_spacing", "0.005"}}, 600, 0x60379a60c7bef40aull, 0x378e465a0c6856c1ull},
+       600, 0xd1ac7ea8b5a3fe77ull, 0x5e08f2f4021e7564ull},
+      {"column_collapse_bui2008.toml", {{"numerics.particle_spacing", "0.005"}}, 600, 0xe87efaa4815f822eull, 0xf567c0c49cd2005dull},
       {"simple_shear.toml", {}, 600, 0xdb8674d3bb6c9140ull, 0x9a0b7a4e900d758eull},
-      {"validation/block_slope_35_granular.toml", {{"numerics.particle_spacing", "0.004"}}, 600, 0xd3e9423aa029005cull, 0x25a0fdff76cd35ceull},
+      {"validation/block_slope_35_granular.toml", {{"numerics.particle_spacing", "0.004"}}, 600, 0xa18a4e2c3ee88dbcull, 0x4b37fdfde40ef0a5ull},
   };
 }
 
