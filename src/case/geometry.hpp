@@ -8,6 +8,7 @@
 #include "bed/bed.hpp"
 #include "case/case.hpp"
 #include "particles/particles.hpp"
+#include "reference/analytic.hpp"
 
 namespace gransph {
 
@@ -28,7 +29,7 @@ inline Bed bed_of(const Case& c) {
     return Bed(world);
   }
   if (!(c.runout_length > 0.0)) return Bed::straight(c.inclination, c.length);
-  const double th = c.inclination * M_PI / 180.0;
+  const double th = c.inclination * reference::degree;
   const Bed::P foot(c.length * std::cos(th), -c.length * std::sin(th));
   return Bed({Bed::P(0.0, 0.0), foot, foot + Bed::P(c.runout_length, 0.0)});
 }

@@ -20,6 +20,7 @@
 #include "core/error.hpp"
 #include "material/material.hpp"
 #include "reference/slip.hpp"
+#include "reference/analytic.hpp"
 
 namespace gransph {
 
@@ -182,7 +183,7 @@ class Loader {
       length += std::hypot(dx, dy);
     }
     const double dx0 = c.profile[1][0] - c.profile[0][0], dy0 = c.profile[1][1] - c.profile[0][1];
-    const double inclination = std::atan2(-dy0, dx0) * 180.0 / M_PI;
+    const double inclination = std::atan2(-dy0, dx0) / reference::degree;
     // Given too (a resolved case read back), they must be the profile's.
     const std::pair<const char*, double> implied[] = {{"inclination", inclination}, {"length", length}};
     for (const auto& [k, v] : implied)

@@ -93,7 +93,7 @@ const std::vector<Spec>& table() {
        1e3, true, false, {},
        "column (or shear block) extent normal to the bed"},
       {"column", "k0", &Case::k0, Computed{"1 - sin(friction_angle)",
-       [](Case& c, const Spec&, const Context&) { c.k0 = 1.0 - std::sin(c.friction_angle * M_PI / 180.0); }}, "", 0.0, 2.0, false, false, {},
+       [](Case& c, const Spec&, const Context&) { c.k0 = 1.0 - std::sin(c.friction_angle * reference::degree); }}, "", 0.0, 2.0, false, false, {},
        "initial lateral stress ratio K₀ = σ_h/σ_v (σ_zz too)"},
       {"column", "shape", &Case::shape, "box", "", -inf, inf, false, false, {"box", "cylinder"},
        "3D: a box [0, width] × [0, height] × across [0, depth], or a cylinder of column.radius and column.height "
@@ -220,7 +220,7 @@ const std::vector<Spec>& table() {
            c.eta_max = m.yield_stress(-c.shear_pressure * Tensor3::Identity()) / c.shear_rate;
          } else {
            const double g = std::max(c.gravity, 1e-3);
-           const double p_base = c.density * g * std::cos(inclination_under_column(c) * M_PI / 180.0) * c.height;
+           const double p_base = c.density * g * std::cos(inclination_under_column(c) * reference::degree) * c.height;
            const Tensor3 base = Eigen::Vector3d(-p_base, 0.0, 0.0).asDiagonal();
            c.eta_max = m.yield_stress(base) / (2.0 * 2.0 * std::sqrt(g / c.height));
          }
@@ -350,7 +350,7 @@ double inclination_under_column(const Case& c) {
   for (std::size_t k = 1; k < c.profile.size(); ++k) {
     const double dx = c.profile[k][0] - c.profile[k - 1][0], dy = c.profile[k][1] - c.profile[k - 1][1];
     s += std::hypot(dx, dy);
-    if (mid <= s || k + 1 == c.profile.size()) return std::atan2(-dy, dx) * 180.0 / M_PI;
+    if (mid <= s || k + 1 == c.profile.size()) return std::atan2(-dy, dx) / reference::degree;
   }
   return c.inclination;
 }

@@ -1,4 +1,5 @@
 #include "diagnostics/diagnostics.hpp"
+#include "reference/analytic.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -102,7 +103,7 @@ FrameDiagnostics frame_diagnostics(const FramePartial& all, const BulkExtent& bu
     const Eigen::Matrix2d R = bed.to_world().topLeftCorner<2, 2>();
     const Bed::P a = R * bed.place(initial_front, 0.0), b = R * bed.place(d.front_position, 0.0);
     d.horizontal_travel = b.x() - a.x();
-    if (d.horizontal_travel > 0.0) d.travel_angle = std::atan2(a.y() - b.y(), d.horizontal_travel) * 180.0 / M_PI;
+    if (d.horizontal_travel > 0.0) d.travel_angle = std::atan2(a.y() - b.y(), d.horizontal_travel) / reference::degree;
   }
   d.kinetic_energy = std::ldexp(static_cast<double>(all.kinetic_energy), -static_cast<int>(fixed_point_scale));
   d.max_speed = std::sqrt(all.max_speed2);

@@ -30,7 +30,7 @@
 
 namespace gransph {
 
-// 2: the dimension in the payload, no strain_rate_norm (issue 11).
+// 2: the dimension in the payload, no strain_rate_norm.
 constexpr std::uint32_t checkpoint_format_version = 2;
 
 template <int Dim>

@@ -48,26 +48,24 @@ std::string xml_type(vtkDataArray* a) {
   }
 }
 
-// The frame's grid: the particles as vertices with their point arrays and field data.
+// Computational frame → world (for a straight bed the bed's x axis points down the slope,
+// (cos θ, −sin θ)); z across is z. A vector of the dimension as three components (z = 0 in 2D).
 template <int Dim>
-vtkSmartPointer<vtkUnstructuredGrid> frame_grid(const Particles<Dim>& p, const FrameInfo& info) {
-  const auto n = static_cast<vtkIdType>(p.size());
-  // Computational frame → world (for a straight bed the bed's x axis points down the slope,
-  // (cos θ, −sin θ)); z across is z.
-  const Eigen::Matrix3d& R = info.bed.to_world();
-  const Eigen::Vector3d origin = info.bed.world_origin();
-  const bool surface = info.bed.surface() != nullptr;  // (a profile's origin lies at z = 0)
-  const Mat<Dim> Rd = R.topLeftCorner<Dim, Dim>();
-  // A vector of the dimension in the world frame, as three components (z = 0 in 2D).
-  auto world = [&](const Vec<Dim>& v) {
+struct ToWorld {
+  Eigen::Matrix3d R;
+  Mat<Dim> Rd = R.topLeftCorner<Dim, Dim>();
+  Eigen::Vector3d operator()(const Vec<Dim>& v) const {
     const Vec<Dim> w = Rd * v;
     return Eigen::Vector3d(w.x(), w.y(), Dim == 3 ? w[Dim - 1] : 0.0);
-  };
-  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  vtkPointData* point_data = grid->GetPointData();
+  }
+};
 
-  // The registry's output fields, each as its type asks: scalars as they are, vectors and
-  // (symmetric) tensors in the world frame, ids as 64-bit integers.
+// The registry's output fields, each as its type asks: scalars as they are, vectors and
+// (symmetric) tensors in the world frame, ids as 64-bit integers.
+template <int Dim>
+void add_registry_fields(vtkPointData* point_data, const Particles<Dim>& p, const ToWorld<Dim>& world) {
+  const auto n = static_cast<vtkIdType>(p.size());
+  const Eigen::Matrix3d& R = world.R;
   Particles<Dim>::for_each_field(p, [&](const auto& v, const Field& f) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     if (!f.vtu) return;
@@ -101,7 +99,17 @@ vtkSmartPointer<vtkUnstructuredGrid> frame_grid(const Particles<Dim>& p, const F
     }
   });
 
-  // Derived: the points, and what users colour by that no field holds as such.
+}
+
+// Derived: the points, and what users colour by that no field holds as such.
+template <int Dim>
+void add_points_and_derived(vtkUnstructuredGrid* grid, const Particles<Dim>& p, const ToWorld<Dim>& world,
+                            const FrameInfo& info) {
+  const auto n = static_cast<vtkIdType>(p.size());
+  const Eigen::Matrix3d& R = world.R;
+  const Eigen::Vector3d origin = info.bed.world_origin();
+  const bool surface = info.bed.surface() != nullptr;  // (a profile's origin lies at z = 0)
+  vtkPointData* point_data = grid->GetPointData();
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(n);
@@ -126,7 +134,11 @@ vtkSmartPointer<vtkUnstructuredGrid> frame_grid(const Particles<Dim>& p, const F
   for (vtkDataArray* a : {static_cast<vtkDataArray*>(speed), static_cast<vtkDataArray*>(pressure),
                           static_cast<vtkDataArray*>(displacement), static_cast<vtkDataArray*>(kind)})
     point_data->AddArray(a);
+  grid->SetPoints(points);
+}
 
+// The particles as vertices: cell i is point i.
+void add_vertices(vtkUnstructuredGrid* grid, vtkIdType n) {
   vtkNew<vtkIdTypeArray> offsets, connectivity;
   offsets->SetNumberOfTuples(n + 1);
   connectivity->SetNumberOfTuples(n);
@@ -134,12 +146,12 @@ vtkSmartPointer<vtkUnstructuredGrid> frame_grid(const Particles<Dim>& p, const F
   offsets->SetValue(n, n);
   vtkNew<vtkCellArray> cells;
   cells->SetData(offsets, connectivity);
-
-  grid->SetPoints(points);
   grid->SetCells(VTK_VERTEX, cells);
-  grid->GetPointData()->SetActiveScalars("plastic_strain");
-  grid->GetPointData()->SetActiveVectors("velocity");
+}
 
+// The field data: the time, the spacing, the frame, and on a DEM its georeferencing.
+template <int Dim>
+void add_field_data(vtkUnstructuredGrid* grid, const FrameInfo& info) {
   auto field = [&](const char* name, double v) {
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
@@ -166,6 +178,19 @@ vtkSmartPointer<vtkUnstructuredGrid> frame_grid(const Particles<Dim>& p, const F
     text("crs_name", s->dem().crs_name);
     text("axes", "x = easting - map_origin_easting, y = elevation, z = map_origin_northing - northing [m]");
   }
+}
+
+// The frame's grid: the particles as vertices with their point arrays and field data.
+template <int Dim>
+vtkSmartPointer<vtkUnstructuredGrid> frame_grid(const Particles<Dim>& p, const FrameInfo& info) {
+  const ToWorld<Dim> world{info.bed.to_world()};
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  add_registry_fields(grid->GetPointData(), p, world);
+  add_points_and_derived(grid.Get(), p, world, info);
+  add_vertices(grid, static_cast<vtkIdType>(p.size()));
+  grid->GetPointData()->SetActiveScalars("plastic_strain");
+  grid->GetPointData()->SetActiveVectors("velocity");
+  add_field_data<Dim>(grid, info);
   return grid;
 }
 

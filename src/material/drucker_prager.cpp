@@ -12,7 +12,7 @@
 namespace gransph {
 
 namespace {
-constexpr double deg = M_PI / 180.0;
+constexpr double deg = reference::degree;
 }
 
 // The one definition of α is the reference one (the tests and the report use it too).

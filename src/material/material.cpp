@@ -4,6 +4,7 @@
 
 #include "case/case.hpp"
 #include "core/error.hpp"
+#include "reference/analytic.hpp"
 
 namespace gransph {
 
@@ -67,6 +68,6 @@ double Material::initial_density(const Tensor3& sigma0, double rho0) const {
 double Material::flowing_friction() const {
   return visit([](const auto& m) { return m.flowing_friction(); });
 }
-double Material::arrest_angle() const { return std::atan(flowing_friction()) * 180.0 / M_PI; }
+double Material::arrest_angle() const { return std::atan(flowing_friction()) / reference::degree; }
 
 }  // namespace gransph

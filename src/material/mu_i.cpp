@@ -4,11 +4,12 @@
 
 #include "case/case.hpp"
 #include "core/error.hpp"
+#include "reference/analytic.hpp"
 
 namespace gransph {
 
 namespace {
-constexpr double deg = M_PI / 180.0;
+constexpr double deg = reference::degree;
 }
 
 MuI MuI::from_parameters(double E, double nu, double friction_deg, double dynamic_friction_deg, double I0,

@@ -1,6 +1,7 @@
 add_executable(unit_tests
   test_kernel.cpp
   test_neighbours.cpp
+  test_pair_terms.cpp
   test_drucker_prager.cpp
   test_mu_i.cpp
   test_case.cpp
