@@ -94,6 +94,7 @@ int run_child(const ChildArgs& a) {
   while (s.time() < a.warmup_time) s.step(s.stable_dt());
   for (long k = 0; k < a.warmup; ++k) s.step(s.stable_dt());
   const PhaseTimes t0 = s.timers();
+  const long builds0 = s.neighbour_builds();
   const double sim0 = s.time();
   const double w0 = omp_get_wtime();
   timed_steps(s, a.steps);
@@ -123,6 +124,7 @@ int run_child(const ChildArgs& a) {
   j["material_particles"] = p.n_material;
   j["boundary_particles"] = p.n_boundary();
   j["neighbour_pairs"] = s.neighbour_pairs();
+  j["neighbour_builds"] = s.neighbour_builds() - builds0;  // in the timed steps
   j["warmup_time"] = a.warmup_time;
   j["start_time"] = sim0;
   j["steps"] = a.steps;

@@ -11,10 +11,13 @@ void Solver<Dim>::boundary_velocity() {
   Stopwatch sw{timers_.boundary};
   // Dummy velocity from the Shepard-interpolated material velocity ũ (Adami et al. 2012):
   // no-slip (and friction) u_d = −ũ, free-slip u_d = ũ mirrored in the wall.
-  const std::size_t n = p_.n_material, N = p_.size();
+  // Over the rows the list has (any other dummy has no material near: it stays at rest, as set
+  // when its row was last listed).
+  const std::vector<std::uint32_t>& rows = nbr_.boundary_rows();
   const std::uint8_t* ghost = ghosts();
 #pragma omp parallel for schedule(static)
-  for (std::size_t d = n; d < N; ++d) {
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::size_t d = rows[k];
     if (ghost && ghost[d]) continue;
     V sum = V::Zero();
     double wsum = 0.0;
@@ -45,12 +48,13 @@ void Solver<Dim>::boundary_stress() {
   // Dummy stress: Shepard-weighted material stress plus the gravity correction of Adami et al.
   // (2012), σ_d = (Σ σ_b W_db − I (g·Σ ρ_b x_db W_db)) / Σ W_db; mirrored in the wall for free-slip
   // so the wall carries no shear traction.
-  const std::size_t n = p_.n_material, N = p_.size();
+  const std::vector<std::uint32_t>& rows = nbr_.boundary_rows();  // (as in boundary_velocity)
   const V g = gravity_;
   const std::uint8_t* ghost = ghosts();
   material_.visit([&](const auto& material) {
 #pragma omp parallel for schedule(static)
-  for (std::size_t d = n; d < N; ++d) {
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::size_t d = rows[k];
     if (ghost && ghost[d]) continue;
     Tensor3 sum = Tensor3::Zero();
     double wsum = 0.0, head = 0.0;

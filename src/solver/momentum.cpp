@@ -43,13 +43,12 @@ void Solver<Dim>::accelerations() {
   const bool artificial = diffusion_.model == Diffusion::artificial_viscosity;
   const bool contact = case_data_.contact_threshold > 0.0;
   const double contact_threshold = case_data_.contact_threshold, K = material_.bulk_modulus();
-  // In-plane σ/ρ² and V = m/ρ (of the updated ρ) of every particle, read by all its neighbours.
+  // In-plane σ/ρ² and V = m/ρ (of the updated ρ) of every particle a neighbour reads.
   s_rho2_.resize(p_.size());
   volume_.resize(p_.size());
   auto& s_rho2 = s_rho2_;
   auto& volume = volume_;
-#pragma omp parallel for
-  for (std::size_t i = 0; i < p_.size(); ++i) {
+  for_listed([&](std::size_t i) {
     s_rho2[i] = in_space<Dim>(p_.sigma[i]) / (p_.rho[i] * p_.rho[i]);
     volume[i] = p_.mass[i] / p_.rho[i];
     // Contact pressure K (ρ/ρ₀ − 1 − threshold)₊: stress-free particles (tension cut) have
@@ -58,7 +57,7 @@ void Solver<Dim>::accelerations() {
       const double excess = p_.rho[i] / rho0_ - 1.0 - contact_threshold;
       if (excess > 0.0) s_rho2[i].diagonal().array() -= K * excess / (p_.rho[i] * p_.rho[i]);
     }
-  }
+  });
 
   with_options([&](auto viscous, auto artificial) {
     momentum<decltype(viscous)::value, decltype(artificial)::value>();

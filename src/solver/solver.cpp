@@ -37,6 +37,9 @@ Solver<Dim>::Solver(const Case& c)
   const bool shear = c.setup_kind == Setup::simple_shear;
   if (!shear) gravity_ = bed_.template gravity<Dim>(c.gravity);
   nbr_.set_skin(neighbour_skin_ratio * kernel_.support());
+  // The bed and walls stay put (the shear frame moves with the flow): the list keeps their cells,
+  // and lists only the boundary rows next to the material (boundary_rows(), read below).
+  nbr_.set_static_boundary(!shear);
   // The case's particles, with the density that carries each one's initial stress (the state
   // pressure's ρ_c(1 + p₀/K)) at the lattice's volume.
   auto build = [&](Particles<Dim> p) {

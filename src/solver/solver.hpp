@@ -104,6 +104,7 @@ class Solver {
   V gravity() const { return gravity_; }
   const PhaseTimes& timers() const { return timers_; }
   std::size_t neighbour_pairs() const { return nbr_.pairs(); }
+  long neighbour_builds() const { return nbr_.builds(); }  // builds of the candidates so far
   double last_dt() const { return last_dt_; }
   static constexpr double neighbour_skin_ratio = 0.1;  // the neighbour list's skin / kernel support
 
@@ -142,6 +143,15 @@ class Solver {
     if (slabs_) slabs_->forward(p_, fields, which);
   }
   void parallel_neighbours();
+  // f(i) for each material particle and each boundary row of the neighbour list (in parallel): the
+  // particles whose per-particle values a pair sum can read.
+  template <class F>
+  void for_listed(F&& f) const {
+    const std::size_t n = p_.n_material;
+    const std::vector<std::uint32_t>& rows = nbr_.boundary_rows();
+#pragma omp parallel for schedule(static)
+    for (std::size_t k = 0; k < n + rows.size(); ++k) f(k < n ? k : rows[k - n]);
+  }
   // The condition of dummy particle d: the side walls' in 3D (normal along z), else the bed's.
   BedCondition condition_of(std::size_t d) const {
     if constexpr (Dim == 3)

@@ -142,11 +142,10 @@ void Solver<Dim>::stress_update(double dt) {
   const bool stress_diffusion = case_data_.stress_diffusion > 0.0;
   if (stress_diffusion) sigma_new_.resize(n);
   auto& sigma_new = sigma_new_;
-  // V_b = m_b/ρ_b of every particle, read by all its neighbours.
+  // V_b = m_b/ρ_b of every particle a neighbour reads (the material and the listed boundary rows).
   volume_.resize(p_.size());
   auto& volume = volume_;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < p_.size(); ++i) volume[i] = p_.mass[i] / p_.rho[i];
+  for_listed([&](std::size_t i) { volume[i] = p_.mass[i] / p_.rho[i]; });
   material_.visit([&](const auto& model) {
     with_options(
         [&](auto summation, auto corrected, auto diffusion) {

@@ -112,3 +112,66 @@ TEST_CASE("Verlet updates with a skin give the fresh in-support list, in 2D and 
   check_verlet_updates<2>(7);
   check_verlet_updates<3>(11);
 }
+
+// A static boundary (a bed): the list keeps the boundary's cells and lists only the boundary rows
+// with material near. Each update must still give the brute-force list, every row with neighbours
+// must be among boundary_rows(), and a row that lost its candidates is listed (empty) once before
+// it is dropped. The material moves far past the box of the first build (the grid it is clamped
+// into), and is reordered now and then (a forced build that keeps the boundary).
+template <int Dim>
+void check_static_boundary(std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  const double dx = 0.01, h = 1.2 * dx;
+  const Kernel kernel(KernelType::cubic_spline, h, Dim);
+  std::uniform_real_distribution<double> u(0.0, 1.0), jitter(-1.0, 1.0);
+  const std::size_t n_material = Dim == 2 ? 150 : 300, n = n_material + (Dim == 2 ? 600 : 1500);
+  std::vector<Vec<Dim>> x(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < Dim; ++k) x[i][k] = u(rng) * (k == 0 ? 0.6 : 0.06);
+    if (i < n_material) x[i][0] *= 0.1;                 // the material in a blob at the bed's start
+    else x[i][1] = -0.02 * u(rng);                      // the bed: a layer under y = 0
+  }
+  NeighbourList<Dim> list;
+  list.set_skin(0.1 * kernel.support());
+  list.set_static_boundary(true);
+  list.build(x, n_material, kernel);
+  REQUIRE(list.boundary_rows().size() == n - n_material);  // a first build lists every row
+  const double r2 = kernel.support() * kernel.support();
+  std::vector<std::uint8_t> had_neighbours(n, 0);  // at the last update
+  std::size_t fewest = n;
+  for (int step = 0; step < 120; ++step) {
+    for (std::size_t i = 0; i < n_material; ++i) {  // downslope, and up past the box's top
+      x[i][0] += 0.12 * kernel.support() * (1.0 + 0.5 * jitter(rng));
+      x[i][1] += 0.02 * kernel.support() * (0.5 + jitter(rng));
+    }
+    bool forced = step % 25 == 24;
+    if (forced) {  // the material reordered (as the solver's periodic sort): a forced build
+      std::vector<Vec<Dim>> m(x.begin(), x.begin() + n_material);
+      std::shuffle(m.begin(), m.end(), rng);
+      std::copy(m.begin(), m.end(), x.begin());
+    }
+    list.update(x, n_material, kernel, forced);
+    const auto& rows = list.boundary_rows();
+    REQUIRE(std::is_sorted(rows.begin(), rows.end()));
+    fewest = std::min(fewest, rows.size());
+    std::vector<std::uint8_t> listed(n, 0);
+    for (auto b : rows) listed[b] = 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto expected = brute<Dim>(x, n_material, i, r2);
+      std::vector<std::uint32_t> found;
+      for (auto q = list.begin(i); q < list.end(i); ++q) found.push_back(list.j(q));
+      INFO("step " << step << ", particle " << i);
+      REQUIRE(found == expected);
+      // Listed: a row with neighbours, and one that had some (its sums see it empty once).
+      if (i >= n_material && (!expected.empty() || had_neighbours[i])) REQUIRE(listed[i]);
+      had_neighbours[i] = !expected.empty();
+    }
+  }
+  // The material left most of the bed behind: far fewer rows listed than the bed has.
+  CHECK(fewest < (n - n_material) / 2);
+}
+
+TEST_CASE("a static boundary lists only the rows near the material, and equals brute force", "[neighbours]") {
+  check_static_boundary<2>(5);
+  check_static_boundary<3>(13);
+}
