@@ -167,3 +167,102 @@ particle_spacing = {}
   for (double v : arrival.z) latest = std::isnan(v) ? latest : std::max(latest, v);
   CHECK(latest == Approx(end));  // sampled twice here: at 0 and at the end
 }
+
+namespace {
+// The shipped hillslope (cases/terrain/hillslope_profile.csv): world (x, y), 35°, 25°, 15°, 6°, level.
+constexpr double hill_x[] = {0.0, 0.4, 0.8, 1.2, 1.6, 2.6}, hill_y[] = {0.800, 0.520, 0.333, 0.226, 0.184, 0.184};
+double hillslope(double x) {  // (beyond its top: on up its first segment)
+  if (x < 0.0) return hill_y[0] + (hill_y[0] - hill_y[1]) * (-x) / hill_x[1];
+  for (int k = 0; k + 1 < 6; ++k)
+    if (x <= hill_x[k + 1]) return hill_y[k] + (hill_y[k + 1] - hill_y[k]) * (x - hill_x[k]) / (hill_x[k + 1] - hill_x[k]);
+  return hill_y[5];
+}
+}  // namespace
+
+// Hidden ([.]: ctest does not run it; run it by name): as measured it FAILS, the DEM's front 5.4 %
+// short of the profile's (advance 1.303 m against 1.377 m by 1.6 s; 2 400 and 120 material
+// particles), and it takes 7.7 min on the shared cores. The strip spreads across from its 8 cm
+// side faces at ~1 m/s (0.8 m across was too narrow: particles left the DEM's side by 0.54 s),
+// which thins its middle; a trough or side walls on the DEM, or a wider release, are what is left.
+TEST_CASE("a DEM of the 2D hillslope extruded across gives the 2D terrain result", "[.][extruded][3d][terrain][surface]") {
+  // cases/terrain/hillslope_landslide.toml at Δx = 1 cm (15 × 8 particles; E = 0.1 MPa for the step:
+  // the 2D front stops by 1.5 s, 1.53 m along the bed; run to 1.6 s), without its back wall, which a DEM cannot
+  // have; the same release on a DEM of the profile, extruded 2 m across (map E = the profile's x,
+  // its elevation y; its first segment carried 0.3 m on up, so that the surface resampled in the mean
+  // plane's frame covers the release's rear), 0.2 m wide: its middle flows as the plane-strain mass
+  // does, its sides spread.
+  // The front's advance in the world's x (horizontal, down the profile) from its place at t = 0.
+  const fs::path dir = fs::temp_directory_path() / "gransph_terrain_extruded";
+  fs::create_directories(dir);
+  const double c = 0.01, across = 2.0, wide = 0.2, P = 0.05, L = 0.15, H = 0.08, end = 1.6;
+  Raster r;
+  r.columns = 250, r.rows = static_cast<int>(std::lround(across / c));
+  r.geotransform = {-0.3, c, 0.0, across, 0.0, -c};
+  std::vector<double> z;
+  for (int row = 0; row < r.rows; ++row)
+    for (int col = 0; col < r.columns; ++col) z.push_back(hillslope(r.centre_x(col)));
+  write_geotiff(dir / "hillslope.tif", r, z, "elevation");
+  const std::string material = R"(
+[material]
+density = 1500.0
+youngs_modulus = 1.0e5
+poisson_ratio = 0.3
+friction_angle = 30.0
+)";
+  const std::string head = fmt::format("[case]\nend_time = {}\noutput_interval = {}\nslip_surfaces = false\n", end, end);
+  // The 2D column's footprint on the 35° segment: from P to P + L along it.
+  const double th = std::atan((hill_y[0] - hill_y[1]) / hill_x[1]);
+  const double e_a = P * std::cos(th), e_b = (P + L) * std::cos(th), n_a = 0.5 * (across - wide), n_b = n_a + wide;
+  const std::string on_dem = head + "dimension = 3\n" + material + fmt::format(R"(
+[bed]
+surface_file = "{}"
+surface_resample = {}
+condition = "friction"
+friction_angle = 25.0
+[release]
+polygon = [[{:.12g}, {:.12g}], [{:.12g}, {:.12g}], [{:.12g}, {:.12g}], [{:.12g}, {:.12g}]]
+depth = {}
+[numerics]
+particle_spacing = {}
+)", (dir / "hillslope.tif").string(), c, e_a, n_a, e_b, n_a, e_b, n_b, e_a, n_b, H, c);
+  const std::string profile = head + material + fmt::format(R"(
+[column]
+width = {}
+height = {}
+position = {}
+[bed]
+profile_file = "{}"
+back_wall = false
+condition = "friction"
+friction_angle = 25.0
+[numerics]
+particle_spacing = {}
+)", L, H, P, std::string(GRANSPH_SOURCE_DIR) + "/cases/terrain/hillslope_profile.csv", c);
+  Solver<3> s3(load_case_from_string(on_dem, (dir / "dem.toml").string()));
+  Solver<2> s2(load_case_from_string(profile, (dir / "profile.toml").string()));
+  const double gap3 = s3.kernel().support(), gap2 = s2.kernel().support();
+  const Surface& surface = *s3.bed().surface();
+  // The front's world x: in 2D the bed's point at the front's arc length; on the DEM the surface's
+  // point at the front's x (down the mean plane's fall line, which is east: the DEM varies with E
+  // only) on the release's middle line.
+  double middle = 0;
+  for (std::size_t a = 0; a < s3.particles().n_material; ++a) middle += s3.particles().x[a].z();
+  middle /= static_cast<double>(s3.particles().n_material);
+  auto front3 = [&] {
+    const double f = front_position(s3.particles(), s3.bed(), c, gap3);
+    return surface.world_of(Eigen::Vector3d(f, surface.surface_y(f, middle), middle)).x();
+  };
+  auto front2 = [&] {
+    const Eigen::Vector2d q = s2.bed().place(front_position(s2.particles(), s2.bed(), c, gap2), 0.0);
+    return (s2.bed().world_origin() + s2.bed().to_world() * Eigen::Vector3d(q.x(), q.y(), 0.0)).x();
+  };
+  const double start3 = front3(), start2 = front2();
+  run_to(s2, end);
+  run_to(s3, end);
+  const double advance3 = front3() - start3, advance2 = front2() - start2;
+  INFO("front at t = 0: DEM E = " << start3 + r.geotransform[0] << " m, profile x = " << start2 << " m; advance in x by " << end
+       << " s: DEM " << advance3 << " m, profile " << advance2 << " m (" << s3.particles().n_material << " and "
+       << s2.particles().n_material << " material particles)");
+  CHECK(advance2 > 1.0);                       // onto the 6° segment (x > 1.2 m from the top)
+  CHECK(advance3 == Approx(advance2).epsilon(0.05));
+}
