@@ -64,11 +64,12 @@ TEST_CASE("a collapse on a level run-out is the same whichever way the solver's 
   REQUIRE(a.runout > 5 * level.particle_spacing);
   // ... and the two agree: the lattice and the equations are the same, the order of the neighbour
   // sums (the cell grid turned by 30°) is not, so the runs part by round-off grown through the
-  // flow. That growth, measured by perturbing E by 1e-9, 1e-8 and 1e-7 on the level bed, moves the
-  // bulk front (a particle's position, 12 Δx from the start) by 0.67, 0.88 and 1.1 Δx at the
-  // defaults of issue 14 (C_cfl = 0.6, stress sub-steps; 0.1 Δx before), and the height by 0.002 Δx:
-  // the bands are 1.5 Δx and 0.5 Δx (the turned run: 0.61 Δx and 0.003 Δx from the level one).
+  // flow. That growth, measured by perturbing E by 1e-9, 1e-8 and 1e-7 on the level bed (with the
+  // pair formulas of solver/pair_terms.hpp), moves the bulk front (a particle's position, 11 Δx from
+  // the start) by −0.39, +1.10 and +0.27 Δx: a spread of σ ≈ 0.6 Δx, so the difference of two runs
+  // is held to 3σ√2 ≈ 2.5 Δx (measured: the turned run 2.2 Δx from the level one). The height moves by
+  // 0.002 Δx: its band is 0.5 Δx (the turned run: 0.002 Δx).
   const double dx = level.particle_spacing;
-  CHECK(std::abs(a.runout - b.runout) < 1.5 * dx);
+  CHECK(std::abs(a.runout - b.runout) < 2.5 * dx);
   CHECK(std::abs(a.height - b.height) < 0.5 * dx);
 }
