@@ -35,6 +35,7 @@ add_library(gransph_solver STATIC
   io/run_record.cpp
   io/paraview_script.cpp
   parallel/communicator.cpp
+  parallel/cuts.cpp
   parallel/slabs.cpp
 )
 target_include_directories(gransph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -94,6 +94,8 @@ struct Case {
   int reorder_interval;
   // [shear]
   double shear_rate, shear_pressure, shear_k0;
+  // [parallel]
+  std::string decomposition;  // under mpirun: "slabs" | "rcb" (parallel/cuts.hpp)
 
   // The choices, parsed once at load (the strings above are what the file said).
   Setup setup_kind;

@@ -272,6 +272,12 @@ const std::vector<Spec>& table() {
        "initial vertical confining stress p₀ = −σ_yy (setup = simple_shear)"},
       {"shear", "k0", &Case::shear_k0, 1.0, "", 0.0, 2.0, false, false, {},
        "initial σ_xx/σ_yy = σ_zz/σ_yy (1: isotropic confinement)"},
+      // [parallel]
+      {"parallel", "decomposition", &Case::decomposition, Computed{"\"slabs\" in 2D, \"rcb\" in 3D",
+       [](Case& c, const Spec&, const Context&) { c.decomposition = c.dimension == 3 ? "rcb" : "slabs"; }}, "", -inf,
+       inf, false, false, {"slabs", "rcb"},
+       "under mpirun: slabs along the bed, or the boxes of a recursive coordinate bisection (fewer ghosts per rank in "
+       "3D: docs/scaling.md); either way cut by weight, re-cut by time, the results the serial run's bit for bit"},
   };
   return s;
 }

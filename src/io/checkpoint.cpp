@@ -351,6 +351,7 @@ std::uint64_t case_hash(const Case& c) {
   // The time-step safety factors may change on a restart: the remedy a blow-up's message names.
   if (auto* sec = t["numerics"].as_table())
     for (const char* k : {"cfl", "cfl_viscous", "cfl_force"}) sec->erase(k);
+  t.erase("parallel");  // the decomposition: the results do not depend on it (parallel/slabs.hpp)
   std::uint64_t h = fnv1a64("gransph-case", 12);
   hash_node(t, h);
   return h;

@@ -57,7 +57,8 @@ void write_run_record(const std::filesystem::path& dir, const Case& c, const Run
                 {"communication_seconds", r.rank_communication_seconds},
                 {"peak_rss_bytes", r.rank_peak_rss_bytes},
                 {"particles", r.rank_particles},
-                {"ghosts", r.rank_ghosts}};
+                {"ghosts", r.rank_ghosts},
+                {"bytes_sent", r.rank_bytes_sent}};
   j["git_revision"] = git_revision();
   j["frames"] = r.frames;
   j["frame_of_reference"] = "world: x horizontal, y vertical up; the bed is inclined by bed.inclination";

@@ -38,7 +38,7 @@ struct RunRecord {
   double step_seconds = 0;  // RunResult::step_seconds
   int ranks = 1, rebalances = 0;  // MPI: ranks, and how often the slabs were cut anew (this process)
   std::vector<double> rank_phase_seconds, rank_communication_seconds;  // RunResult's
-  std::vector<double> rank_peak_rss_bytes, rank_particles, rank_ghosts;  // RunResult's
+  std::vector<double> rank_peak_rss_bytes, rank_particles, rank_ghosts, rank_bytes_sent;  // RunResult's
   std::map<std::string, double> hazard_maps;  // on a DEM: the maps' volumes and the travel (io/hazard_maps.hpp)
 };
 

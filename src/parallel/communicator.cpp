@@ -136,6 +136,7 @@ std::vector<Communicator::Bytes> Communicator::exchange(const std::vector<Bytes>
   }
   for (int r = 0; r < size_; ++r) {
     if (r == rank_ || out[r] == 0) continue;
+    bytes_sent_ += static_cast<double>(out[r]);
     requests.emplace_back();
     MPI_Isend(send[r].data(), static_cast<int>(out[r]), MPI_BYTE, r, 7, MPI_COMM_WORLD, &requests.back());
   }

@@ -48,12 +48,15 @@ class Communicator {
   // Wall seconds spent in the collective calls above since MPI_Init, waiting for the other ranks
   // included (0 on one rank): what the decomposition costs beyond the work.
   double seconds() const { return seconds_; }
+  // Bytes this rank sent to the others in exchange() since MPI_Init (the particles' records: the
+  // halo's forwards, migrations, the set-up's and a restart's distribution).
+  double bytes_sent() const { return bytes_sent_; }
   // Prints "gransph: <message>" on stderr and stops every rank with `code` (serial: exits).
   [[noreturn]] void abort(const std::string& message, int code) const;
 
  private:
   int rank_ = 0, size_ = 1;
-  mutable double seconds_ = 0.0;
+  mutable double seconds_ = 0.0, bytes_sent_ = 0.0;
 };
 
 }  // namespace gransph

@@ -87,7 +87,8 @@ SlabBalance balance_of(const std::vector<double>& count, const std::vector<doubl
 }
 
 template <int Dim>
-Slabs<Dim>::Slabs(const Communicator& comm, double halo) : comm_(comm), halo_(halo) {
+Slabs<Dim>::Slabs(const Communicator& comm, double halo, Decomposition kind)
+    : comm_(comm), halo_(halo), cuts_(comm, kind) {
   Particles<Dim> empty;
   bool first = true;
   Particles<Dim>::for_each_field(empty, [&](const auto& v, const Field& f) {
@@ -97,11 +98,6 @@ Slabs<Dim>::Slabs(const Communicator& comm, double halo) : comm_(comm), halo_(ha
     bytes_material_ += n;
     if (f.range == FieldRange::all) bytes_all_ += n;
   });
-}
-
-template <int Dim>
-int Slabs<Dim>::owner(double x) const {
-  return static_cast<int>(std::upper_bound(edges_.begin() + 1, edges_.end() - 1, x) - (edges_.begin() + 1));
 }
 
 template <int Dim>
@@ -139,15 +135,16 @@ void Slabs<Dim>::distribute_built(Particles<Dim>& p, const std::function<Particl
     for (const auto& [x, k] : at_x[kind]) xs[x] += static_cast<std::size_t>(k) * weight_of(kind == 0);
   std::size_t n = 0;
   for (const auto& [x, k] : xs) n += k;
-  edges_.assign(ranks + 1, 0.0);
-  edges_.front() = -inf, edges_.back() = inf;
+  std::vector<double> edges(ranks + 1, 0.0);
+  edges.front() = -inf, edges.back() = inf;
   auto next = xs.begin();
   std::size_t below = 0;  // of the x before `next`
   for (int r = 1; r < ranks && n > 0; ++r) {
     const std::size_t k = n * r / ranks;
     while (below + next->second <= k) below += next->second, ++next;
-    edges_[r] = next->first;
+    edges[r] = next->first;
   }
+  cuts_.set_slab_edges(edges);
   // The serial sort's grid (NeighbourList::sort_cells): cells of `cell` from the box's low corner.
   std::array<std::size_t, Dim> cells{};
   double n_cells = 1;
@@ -159,7 +156,7 @@ void Slabs<Dim>::distribute_built(Particles<Dim>& p, const std::function<Particl
     throw Error(fmt::format("the set-up in shares numbers cells and particles in 32 bits: {} particles, {:.0f} cells",
                             n_all, n_cells));
   // This rank's particles, and those within the margin.
-  const double from = edges_[me] - margin, to = edges_[me + 1] + margin;
+  const double from = edges[me] - margin, to = edges[me + 1] + margin;
   Particles<Dim> mine;
   mine.keep = [&](const V& x, Kind) { return x[0] >= from && x[0] < to; };
   mine = build(std::move(mine));
@@ -172,10 +169,14 @@ void Slabs<Dim>::distribute_built(Particles<Dim>& p, const std::function<Particl
   }
   std::vector<Bytes> owned(1);
   for (std::size_t i = 0; i < mine.size(); ++i)
-    if (owner(mine.x[i][0]) == me) pack(mine, i, owned[0]);
+    if (cuts_.owner(mine.x[i]) == me) pack(mine, i, owned[0]);
   mine = Particles<Dim>{};
   key_.clear();
-  settle(p, owned);
+  if (cuts_.kind() == Decomposition::slabs) return settle(p, owned);
+  // RCB: from the slabs (no ghosts yet) to the boxes, cut at equal weights.
+  settle(p, owned, false);
+  cuts_.cut(owned_points(p), std::vector<double>(ranks, 1.0 / static_cast<double>(ranks)));
+  move_owned(p);
 }
 
 template <int Dim>
@@ -183,10 +184,7 @@ void Slabs<Dim>::distribute_read(Particles<Dim>& p, std::vector<std::uint64_t> k
   const int ranks = comm_.size();
   key_ = std::move(keys);
   ghost_.assign(p.size(), 0);
-  edges_.assign(ranks + 1, 0.0);
-  edges_.front() = -std::numeric_limits<double>::infinity();
-  edges_.back() = std::numeric_limits<double>::infinity();
-  cut_at_shares(p, std::vector<double>(ranks, 1.0 / static_cast<double>(ranks)));
+  cuts_.cut(owned_points(p), std::vector<double>(ranks, 1.0 / static_cast<double>(ranks)));
   move_owned(p);
 }
 
@@ -194,7 +192,7 @@ template <int Dim>
 void Slabs<Dim>::migrate(Particles<Dim>& p, double busy_seconds) {
   const SlabBalance b = balance(busy_seconds);
   if (b.imbalance > rebalance_threshold) {
-    cut_at_shares(p, b.share);
+    cuts_.cut(owned_points(p), b.share);
     ++rebalances_;
   }
   move_owned(p);
@@ -206,74 +204,39 @@ SlabBalance Slabs<Dim>::balance(double busy_seconds) const {
 }
 
 template <int Dim>
-void Slabs<Dim>::cut_at_shares(const Particles<Dim>& p, const std::vector<double>& share) {
-  // Doubles as unsigned integers in the same order (flip the sign bit of positives, every bit of negatives).
-  auto ordered = [](double x) {
-    std::uint64_t b;
-    std::memcpy(&b, &x, sizeof b);
-    return b >> 63 ? ~b : b | (std::uint64_t{1} << 63);
-  };
-  std::vector<std::pair<std::uint64_t, long>> owned;  // (x, weight)
+typename Cuts<Dim>::Owned Slabs<Dim>::owned_points(const Particles<Dim>& p) const {
+  typename Cuts<Dim>::Owned owned;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (!ghost_[i]) owned.emplace_back(ordered(p.x[i][0]), weight_of(i < p.n_material));
-  std::sort(owned.begin(), owned.end());
-  std::vector<std::uint64_t> xs(owned.size());
-  std::vector<long> weight_to(owned.size() + 1, 0);  // the weight of xs[0 .. k)
-  for (std::size_t k = 0; k < owned.size(); ++k)
-    xs[k] = owned[k].first, weight_to[k + 1] = weight_to[k] + owned[k].second;
-  owned = {};
-  const int ranks = comm_.size();
-  const long n = comm_.sum(weight_to.back());
-  // For each inner edge the smallest value v with count(x ≤ v) > k: its bits from the highest down.
-  std::vector<std::uint64_t> v(ranks - 1, 0);
-  std::vector<long> count(ranks - 1), target(ranks - 1);
-  double cumulative = 0.0;
-  for (int r = 1; r < ranks; ++r) {
-    cumulative += share[r - 1];
-    target[r - 1] = std::min(n, static_cast<long>(std::llround(cumulative * static_cast<double>(n))));
-  }
-  for (int bit = 63; bit >= 0; --bit) {
-    for (int r = 1; r < ranks; ++r) {
-      const std::uint64_t below = v[r - 1] | ((std::uint64_t{1} << bit) - 1);  // the largest v with this bit 0
-      count[r - 1] = weight_to[std::upper_bound(xs.begin(), xs.end(), below) - xs.begin()];
-    }
-    comm_.sum(count.data(), ranks - 1);
-    for (int r = 1; r < ranks; ++r)
-      if (count[r - 1] <= target[r - 1]) v[r - 1] |= std::uint64_t{1} << bit;  // not enough at or below: higher
-  }
-  for (int r = 1; r < ranks; ++r) {
-    const std::uint64_t b = v[r - 1] >> 63 ? v[r - 1] & ~(std::uint64_t{1} << 63) : ~v[r - 1];
-    std::memcpy(&edges_[r], &b, sizeof b);
-  }
+    if (!ghost_[i]) owned.x.push_back(p.x[i]), owned.weight.push_back(weight_of(i < p.n_material));
+  return owned;
 }
 
 template <int Dim>
 void Slabs<Dim>::move_owned(Particles<Dim>& p) {
   std::vector<Bytes> send(comm_.size());
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (!ghost_[i]) pack(p, i, send[owner(p.x[i][0])]);
+    if (!ghost_[i]) pack(p, i, send[cuts_.owner(p.x[i])]);
   settle(p, comm_.exchange(send));
 }
 
 template <int Dim>
-void Slabs<Dim>::settle(Particles<Dim>& p, const std::vector<Bytes>& owned) {
+void Slabs<Dim>::settle(Particles<Dim>& p, const std::vector<Bytes>& owned, bool ghosts) {
   const int ranks = comm_.size(), me = comm_.rank();
   auto parse = [&](const Bytes& b, std::vector<Record>& out) { read_records(b, bytes_all_, bytes_material_, out); };
   std::vector<Record> records;
   for (const Bytes& b : owned) parse(b, records);
   const std::size_t n_owned = records.size();
-  // Ghosts: each owned particle to every other rank whose slab it lies within the halo of.
+  // Ghosts: each owned particle to every other rank whose region it lies within the halo of.
   std::vector<Bytes> send(ranks);
   std::vector<std::vector<std::uint32_t>> sent(ranks);  // owned record numbers, in the order sent
-  for (std::size_t j = 0; j < n_owned; ++j) {
+  for (std::size_t j = 0; j < n_owned && ghosts; ++j) {
     const char* r = records[j].at + header;
-    const double x = take<V>(r)[0];
+    const V x = take<V>(r);
     const std::size_t length = header + (records[j].material ? bytes_material_ : bytes_all_);
-    for (int s = 0; s < ranks; ++s) {
-      if (s == me || x < edges_[s] - halo_ || x >= edges_[s + 1] + halo_) continue;
+    cuts_.near(x, halo_, me, [&](int s) {
       send[s].insert(send[s].end(), records[j].at, records[j].at + length);
       sent[s].push_back(static_cast<std::uint32_t>(j));
-    }
+    });
   }
   const std::vector<Bytes> received = comm_.exchange(send);
   std::vector<std::size_t> first_ghost(ranks + 1, n_owned);  // record numbers of the ghosts from each rank

@@ -1,7 +1,9 @@
 #pragma once
-// Domain decomposition in slabs along the computational frame's x (along the bed): rank r owns
-// the particles, material and boundary, with edge_r ≤ x < edge_{r+1}, the edges cut at equal
-// sums of weight (weight_of: material 2, dummies 1, as their memory) at the start. At a migration
+// Domain decomposition: in slabs along the computational frame's x (along the bed), rank r owning
+// the particles, material and boundary, with edge_r ≤ x < edge_{r+1}; or in the boxes of a
+// recursive coordinate bisection (RCB), with parallel.decomposition = "rcb" (parallel/cuts.hpp:
+// both are a tree of cuts; "the slabs" below are either). The cuts are made at equal sums of
+// weight (weight_of: material 2, dummies 1, as their memory) at the start. At a migration
 // they are cut anew when the ranks' busy times since the last one (the phases of the step, waits
 // not counted) are out of balance: the largest over the mean above rebalance_threshold. Each rank
 // then gets weight in proportion to the rate it has shown (owned weight per busy second), so a
@@ -19,8 +21,8 @@
 // start the serial index itself; at each periodic reorder (the serial `neighbours()` sorts the
 // material into cells of the search radius on the grid anchored at the bounding box of all
 // particles, keeping the old order within a cell) the key (cell, rank within the cell by old key),
-// computed on the same global grid. A cell straddling a slab edge lies within the halo of both
-// slabs, so its owner sees all of it. Each rank keeps its particles (owned and ghost; material
+// computed on the same global grid. A cell straddling a cut lies within the halo of both sides
+// (a region's halo is a box grown by `halo` along every axis), so its owner sees all of it. Each rank keeps its particles (owned and ghost; material
 // first) sorted by key: its rows, in ascending local index, are the serial rows, summed in the same
 // order — bit for bit, whatever the number of ranks.
 #include <cstdint>
@@ -29,6 +31,7 @@
 #include <vector>
 
 #include "parallel/communicator.hpp"
+#include "parallel/cuts.hpp"
 #include "particles/particles.hpp"
 
 namespace gransph {
@@ -49,7 +52,7 @@ template <int Dim>
 class Slabs {
  public:
   using V = Vec<Dim>;
-  Slabs(const Communicator& comm, double halo);
+  Slabs(const Communicator& comm, double halo, Decomposition kind = Decomposition::slabs);
 
   // Set-up in shares: no rank holds the whole system. `build` is the case's builder: it gives every
   // particle, in the serial order, to the add() of the Particles it is handed, which keeps those its
@@ -60,7 +63,8 @@ class Slabs {
   // those within `margin` of it, for the builder's own tests between neighbouring sites, dropped
   // after); a particle's key is its index in the serial order after the Solver's first sort into
   // cells of size `cell` on the grid of that bounding box: (its cell, its id). The ghosts come
-  // from their owners, as at a migration.
+  // from their owners, as at a migration. With RCB the boxes are then cut at equal weights and the
+  // particles move to them from the slabs (before any ghost is made).
   void distribute_built(Particles<Dim>& p, const std::function<Particles<Dim>(Particles<Dim>)>& build, double cell,
                         double margin);
   // A restart: `p` is any part of the system (what this rank read of a checkpoint; the parts of all
@@ -100,6 +104,7 @@ class Slabs {
   const std::vector<std::uint8_t>& ghost() const { return ghost_; }  // per local particle
   std::size_t owned_material() const { return owned_material_; }
   int rebalances() const { return rebalances_; }  // slabs cut anew since the start
+  Decomposition decomposition() const { return cuts_.kind(); }
   // balance_of (above) of every rank's count and busy seconds.
   SlabBalance balance(double busy_seconds) const;
 
@@ -109,19 +114,17 @@ class Slabs {
   // memory (≈ 2.4 and 1.2 KiB a particle in 3D, benchmarks/README.md), so that the slab which reaches
   // past the material's front does not hold every dummy beyond it besides its share of material.
   static long weight_of(bool material) { return material ? 2 : 1; }
-  int owner(double x) const;
-  // The edges at the given shares of the owned particles' weights over all ranks: the x where the
-  // k-th unit of weight lies for k = n (share_0 + … + share_{r−1}) (n: the sum of the weights), by
-  // bisection with one sum of weights per bit.
-  void cut_at_shares(const Particles<Dim>& p, const std::vector<double>& share);
+  // The owned particles' positions and weights, for Cuts::cut.
+  typename Cuts<Dim>::Owned owned_points(const Particles<Dim>& p) const;
   void move_owned(Particles<Dim>& p);
   void pack(const Particles<Dim>& p, std::size_t i, Bytes& out) const;
-  // Makes the ghosts of the owned records `owned` and sets p to owned + ghosts in key order.
-  void settle(Particles<Dim>& p, const std::vector<Bytes>& owned);
+  // Makes the ghosts of the owned records `owned` (unless not `ghosts`) and sets p to owned +
+  // ghosts in key order.
+  void settle(Particles<Dim>& p, const std::vector<Bytes>& owned, bool ghosts = true);
 
   const Communicator& comm_;
   double halo_;
-  std::vector<double> edges_;  // size + 1: rank r owns [edges_[r], edges_[r + 1])
+  Cuts<Dim> cuts_;  // the ranks' regions
   std::size_t bytes_all_ = 0, bytes_material_ = 0;  // of a boundary / material particle's fields
   std::vector<std::uint64_t> key_;
   std::vector<std::uint8_t> ghost_;

@@ -129,6 +129,7 @@ RunRecord record_of(const std::string& status, const RunResult& result, const So
   r.rank_phase_seconds = result.rank_phase_seconds, r.rank_communication_seconds = result.rank_communication_seconds;
   r.rank_peak_rss_bytes = result.rank_peak_rss_bytes;
   r.rank_particles = result.rank_particles, r.rank_ghosts = result.rank_ghosts;
+  r.rank_bytes_sent = result.rank_bytes_sent;
   r.hazard_maps = output.hazard_summary();
   return r;
 }
@@ -384,6 +385,7 @@ RunResult run(const Case& c, const RunOptions& options) {
       const auto& ghost = solver.slabs()->ghost();
       const auto ghosts = static_cast<double>(std::count(ghost.begin(), ghost.end(), std::uint8_t{1}));
       result.rank_ghosts = comm.each(ghosts);
+      result.rank_bytes_sent = comm.each(comm.bytes_sent());
       result.rank_particles = comm.each(static_cast<double>(ghost.size()) - ghosts);
     }
     const Particles<Dim>& all = solver.final_material_positions_and_volumes();

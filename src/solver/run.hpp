@@ -55,6 +55,7 @@ struct RunResult {
   // profile gathers the particles on rank 0). Empty on one rank.
   std::vector<double> rank_peak_rss_bytes;
   std::vector<double> rank_particles, rank_ghosts;  // under MPI, per rank as the run ends: owned, ghosts
+  std::vector<double> rank_bytes_sent;  // under MPI, per rank: Communicator::bytes_sent
   std::size_t material_particles = 0, boundary_particles = 0;
   int frames = 0;
   int signal = 0;                    // the signal that interrupted the run (0: none)

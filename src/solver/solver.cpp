@@ -60,7 +60,8 @@ Solver<Dim>::Solver(const Case& c)
                               comm.size()));
     // The halo: the search radius and a margin for round-off (a cell of that size straddling a
     // slab edge must lie within it on both sides: parallel/slabs.hpp).
-    slabs_ = std::make_unique<Slabs<Dim>>(comm, 1.01 * (kernel_.support() + nbr_.skin()));
+    slabs_ = std::make_unique<Slabs<Dim>>(comm, 1.01 * (kernel_.support() + nbr_.skin()),
+                                          decomposition_of(c.decomposition));
     // Each rank builds only its share, keyed by where the serial first sort into cells (below) puts it.
     slabs_->distribute_built(p_, build, kernel_.support() + nbr_.skin(), c.particle_spacing);
   } else {

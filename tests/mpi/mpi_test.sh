@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# MPI: a small 2D collapse on 2, 3 and 4 ranks (and 2 ranks × 2 threads), and a coarse 3D channel
-# collapse on 3, give the serial run's results bit for bit: diagnostics.csv and deposit_profile.csv
+# MPI: a small 2D collapse on 2, 3 and 4 ranks (and 2 ranks × 2 threads; in slabs, and on 3 ranks
+# in RCB boxes), and a coarse 3D channel collapse on 2, 3 and 4 (RCB, the 3D default) and 3 (slabs),
+# give the serial run's results bit for bit: diagnostics.csv and deposit_profile.csv
 # byte for byte, the pvd listing the frames as .pvtu where the serial one lists .vtu, and every
 # frame's merged pieces equal to the serial frame particle by particle (frame_compare); a pvtu series
 # renders the serial run's pictures; checkpoints in pieces (a manifest and one file per rank)
@@ -67,12 +68,20 @@ for n in 2 3 4; do
 done
 mpirun 2 "$gransph" run "$case_file" --out "$tmp/hybrid" --threads 2 "${sets[@]}"
 same_as_serial hybrid
+mpirun 3 "$gransph" run "$case_file" --out "$tmp/rcb3" --threads 1 "${sets[@]}" --set parallel.decomposition=rcb
+same_as_serial rcb3
 
-# 3D: a coarse channel collapse (free-slip side walls) on 3 ranks.
+# 3D: a coarse channel collapse (free-slip side walls) in RCB boxes on 2, 3 and 4 ranks, in slabs on 3.
 sets3d=(--set numerics.particle_spacing=0.01 --set case.end_time=0.05 --set case.output_interval=0.025 --quiet)
 "$gransph" run "$src/cases/channel_collapse_3d.toml" --out "$tmp/serial3d" --threads 1 "${sets3d[@]}"
-mpirun 3 "$gransph" run "$src/cases/channel_collapse_3d.toml" --out "$tmp/ranks3_3d" --threads 1 "${sets3d[@]}"
-same_as_serial ranks3_3d serial3d channel_collapse_3d
+for n in 2 3 4; do
+  mpirun "$n" "$gransph" run "$src/cases/channel_collapse_3d.toml" --out "$tmp/ranks${n}_3d" --threads 1 "${sets3d[@]}"
+  grep -q '"decomposition": "rcb"' "$tmp/ranks${n}_3d/run.json" || fail "ranks${n}_3d: not cut by RCB (the 3D default)"
+  same_as_serial "ranks${n}_3d" serial3d channel_collapse_3d
+done
+mpirun 3 "$gransph" run "$src/cases/channel_collapse_3d.toml" --out "$tmp/slabs3_3d" --threads 1 "${sets3d[@]}" \
+  --set parallel.decomposition=slabs
+same_as_serial slabs3_3d serial3d channel_collapse_3d
 
 # Pieces: one per rank, and the serial run's files stay as they were (one .vtu per frame).
 [ "$(ls "$tmp/ranks3/frames/small_collapse_000002")" = "$(printf 'small_collapse_000002_%s.vtu\n' 0 1 2)" ] ||
@@ -123,10 +132,11 @@ fi
 
 # Restarts: a run stopped at t = 0.015 s and continued to 0.03 s gives the uninterrupted serial
 # run's results: serial then 3 ranks (a serial checkpoint), 2 ranks then serial, 3 ranks then 3
-# (the same count) and 3 then 2 (checkpoints in pieces).
+# (the same count; continued in RCB boxes) and 3 then 2 (checkpoints in pieces).
 half=(--set case.end_time=0.015 --set case.output_interval=0.005 --quiet)
-restart() {  # restart NAME RANKS_FIRST RANKS_THEN (1: serial)
+restart() {  # restart NAME RANKS_FIRST RANKS_THEN [--set KEY=VALUE for the continuation] (1: serial)
   local name=$1 first=$2 then=$3
+  shift 3
   if [ "$first" = 1 ]; then "$gransph" run "$case_file" --out "$tmp/$name" --threads 1 "${half[@]}"
   else mpirun "$first" "$gransph" run "$case_file" --out "$tmp/$name" --threads 1 "${half[@]}"; fi
   if [ "$first" != 1 ]; then
@@ -136,12 +146,12 @@ restart() {  # restart NAME RANKS_FIRST RANKS_THEN (1: serial)
     [ "$(head -c 8 "$tmp/$name/checkpoint_A.bin")" = GRSPHMAN ] || fail "$name: checkpoint_A.bin is not a manifest"
   fi
   if [ "$then" = 1 ]; then "$gransph" run "$case_file" --restart "$tmp/$name" --threads 1 "${sets[@]}"
-  else mpirun "$then" "$gransph" run "$case_file" --restart "$tmp/$name" --threads 1 "${sets[@]}"; fi
+  else mpirun "$then" "$gransph" run "$case_file" --restart "$tmp/$name" --threads 1 "${sets[@]}" "$@"; fi
   same_as_serial "$name"
 }
 restart restart_a 1 3
 restart restart_b 2 1
-restart restart_c 3 3
+restart restart_c 3 3 --set parallel.decomposition=rcb  # (in RCB boxes: not part of the case's hash)
 restart restart_d 3 2
 # (each rank reads only its part of the pieces: of 4 on 1, 2 or 3 ranks, of 2 on 4)
 restart restart_e 4 1
@@ -217,6 +227,11 @@ same_as_serial moving4 serial_moving
 rebalances=$(sed -n 's/.*"rebalances": \([0-9]*\).*/\1/p' "$tmp/moving4/run.json")
 [ "${rebalances:-0}" -gt 0 ] || fail "moving4: the slabs were never re-balanced (run.json: '${rebalances}')"
 echo "ok: 4 ranks re-balanced $rebalances times, bit-identical to the serial run"
+mpirun 4 "$gransph" run "$case_file" --out "$tmp/moving4_rcb" --threads 1 "${moving[@]}" --set parallel.decomposition=rcb
+same_as_serial moving4_rcb serial_moving
+rebalances=$(sed -n 's/.*"rebalances": \([0-9]*\).*/\1/p' "$tmp/moving4_rcb/run.json")
+[ "${rebalances:-0}" -gt 0 ] || fail "moving4_rcb: the boxes were never re-balanced (run.json: '${rebalances}')"
+echo "ok: 4 ranks in RCB boxes re-balanced $rebalances times, bit-identical to the serial run"
 
 # Refusals: one message (from rank 0), exit 2, on every rank.
 expect_refusal() {
