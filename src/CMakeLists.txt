@@ -27,6 +27,7 @@ add_library(gransph_solver STATIC
   solver/solver_state.cpp
   io/checkpoint.cpp
   diagnostics/diagnostics.cpp
+  diagnostics/deposit_profile.cpp
   io/atomic_file.cpp
   io/vtu_writer.cpp
   io/output_folder.cpp
@@ -37,6 +38,7 @@ add_library(gransph_solver STATIC
   parallel/communicator.cpp
   parallel/cuts.cpp
   parallel/slabs.cpp
+  parallel/reductions.cpp
 )
 target_include_directories(gransph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gransph_solver

@@ -122,66 +122,6 @@ FrameDiagnostics measure(const Particles<Dim>& p, const Bed& bed, double time, d
 }
 
 template <int Dim>
-std::vector<ProfilePoint> deposit_profile(const Particles<Dim>& p, const Bed& bed, const Kernel& W, double dx,
-                                          double gap) {
-  const double end = bulk_extent(p, bed, gap).end, support = W.support();
-  // The colour function's sources: the particles from the back wall to the front, and their
-  // mirror images across the bed (y = 0) and the back wall (x = 0) within the kernel's support.
-  // In 3D the contour is taken in the plane z = z_c, the material's mean z (the channel's or the
-  // cylinder's mid-plane), from the particles within the support of it.
-  struct Source {
-    double x, y, dz, V;
-  };
-  double z_c = 0.0;
-  if constexpr (Dim == 3) {
-    for (std::size_t a = 0; a < p.n_material; ++a) z_c += p.x[a].z();
-    if (p.n_material > 0) z_c /= static_cast<double>(p.n_material);
-  }
-  std::vector<Source> src;
-  double y_top = 0.0;
-  for (std::size_t a = 0; a < p.n_material; ++a) {
-    const BedPoint b = bed.local(p.x[a].x(), p.x[a].y());
-    const double x = b.s, y = b.n, V = p.mass[a] / p.rho[a];
-    const double dz = Dim == 3 ? p.x[a][Dim - 1] - z_c : 0.0;
-    if (x > end || x < 0.0 || std::abs(dz) >= support) continue;
-    y_top = std::max(y_top, y);
-    src.push_back({x, y, dz, V});
-    if (y < support) src.push_back({x, -y, dz, V});
-    if (x < support) src.push_back({-x, y, dz, V});
-    if (x < support && y < support) src.push_back({-x, -y, dz, V});
-  }
-  std::sort(src.begin(), src.end(), [](const Source& a, const Source& b) { return a.x < b.x; });
-  auto by_x = [](const Source& s, double x) { return s.x < x; };
-  const double step_x = 0.5 * dx, step_y = 0.125 * dx;
-  const auto n_x = static_cast<std::size_t>(std::floor((end + support) / step_x)) + 1;
-  const auto n_y = static_cast<long>(std::ceil((y_top + support) / step_y));
-  std::vector<ProfilePoint> out(n_x);
-  for (std::size_t k = 0; k < n_x; ++k) {
-    const double x = static_cast<double>(k) * step_x;
-    const auto first = std::lower_bound(src.begin(), src.end(), x - support, by_x);
-    const auto last = std::lower_bound(first, src.end(), x + support, by_x);
-    auto c = [&](double y) {
-      double sum = 0.0;
-      for (auto b = first; b != last; ++b)
-        sum += b->V * W.W(Dim == 3 ? std::hypot(x - b->x, y - b->y, b->dz) : std::hypot(x - b->x, y - b->y));
-      return sum;
-    };
-    // From above the highest particle down to the first grid point inside the material.
-    double height = 0.0, c_above = 0.0;
-    for (long j = n_y; j >= 0; --j) {
-      const double y = static_cast<double>(j) * step_y, cj = c(y);
-      if (cj >= 0.5) {
-        height = j == n_y ? y : y + step_y * (cj - 0.5) / (cj - c_above);
-        break;
-      }
-      c_above = cj;
-    }
-    out[k] = {x, height};
-  }
-  return out;
-}
-
-template <int Dim>
 ShearDiagnostics measure_shear(const Particles<Dim>& p, double shear_strain) {
   ShearDiagnostics d{shear_strain, 0, 0, 0, 0, 0, 0, 0};
   const double n = static_cast<double>(p.n_material);
@@ -203,8 +143,6 @@ ShearDiagnostics measure_shear(const Particles<Dim>& p, double shear_strain) {
   template double front_position(const Particles<D>&, const Bed&, double, double, const FrontGeometry&);  \
   template FrameDiagnostics measure(const Particles<D>&, const Bed&, double, double, double, double,           \
                                     const StressFreeTest&, const FrontGeometry&);                             \
-  template std::vector<ProfilePoint> deposit_profile(const Particles<D>&, const Bed&, const Kernel&, double,  \
-                                                     double);                                                 \
   template ShearDiagnostics measure_shear(const Particles<D>&, double);                                        \
   template std::vector<BulkRun> bulk_runs(const Particles<D>&, const Bed&, double, const FrontGeometry&);    \
   template FramePartial frame_partial(const Particles<D>&, const Bed&, const BulkExtent&, double,           \

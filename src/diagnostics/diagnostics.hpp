@@ -3,6 +3,7 @@
 // along the bed from the back wall (arc length), runout, heights normal to the bed, deposit
 // profile; and the block averages of the simple-shear test.
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -106,9 +107,25 @@ struct ProfilePoint {
 // its thickness Δx). In 3D: in the material's mid-plane z = mean z. The highest particle per Δx bin, used before, zig-zagged by Δx at thin
 // fronts, where columns hold one particle or none.
 // (Computed in the bed's coordinates (s, n): on a straight bed its own frame.)
+//
+// On several ranks each rank passes its own material and the reductions over the ranks; the
+// profile is then the same on every rank, and the serial one to the bit: the colour function is
+// summed in fixed point (integers of 2⁻⁵⁶; deposit_profile.cpp), the mean z too, so neither the
+// split of the particles nor the order of the terms changes it. What a rank holds: its own
+// sources, each column's highest source (8 bytes a column, reduced), and the sums of a block of
+// grid points per column still open (at most 2²² integers a round: 32 MiB), reduced.
+struct ProfileReduce {
+  // element-wise over the ranks, in place (serial: nothing to do)
+  std::function<void(double*, int)> max = [](double*, int) {};
+  std::function<void(long*, int)> sum = [](long*, int) {};
+  // the bulk (bulk_of) of every rank's runs
+  std::function<BulkExtent(std::vector<BulkRun>, double)> bulk = [](std::vector<BulkRun> runs, double gap) {
+    return bulk_of(std::move(runs), gap);
+  };
+};
 template <int Dim>
 std::vector<ProfilePoint> deposit_profile(const Particles<Dim>& p, const Bed& bed, const Kernel& W, double dx,
-                                          double gap);
+                                          double gap, const ProfileReduce& reduce = {});
 
 struct ShearDiagnostics {
   double shear_strain, shear_stress, sigma_xx, sigma_yy, sigma_zz, I1, sqrt_J2, plastic_strain;

@@ -160,11 +160,16 @@ FrameDiagnostics FrameOutput<Dim>::write_measured(const FrameDiagnostics& d, int
 }
 
 template <int Dim>
-void FrameOutput<Dim>::write_deposit_profile(const Particles<Dim>& p, const Kernel& W) const {
+void FrameOutput<Dim>::write_deposit_profile(const Particles<Dim>& p, const Kernel& W, const ProfileReduce& reduce,
+                                             bool write) const {
+  const bool profiled = !simple_shear_ && !bed_.surface();  // (on a DEM: the hazard maps)
+  std::vector<ProfilePoint> points;
+  if (profiled) points = deposit_profile(p, bed_, W, dx_, gap_, reduce);  // (every rank: collective)
+  if (!write) return;
   if (hazard_) hazard_->write(dir_ / "maps");
-  if (simple_shear_ || bed_.surface()) return;  // (on a DEM: the hazard maps)
+  if (!profiled) return;
   std::string profile = "x,height\n";
-  for (const auto& q : deposit_profile(p, bed_, W, dx_, gap_)) profile += fmt::format("{:.9g},{:.9g}\n", q.x, q.height);
+  for (const auto& q : points) profile += fmt::format("{:.9g},{:.9g}\n", q.x, q.height);
   write_file_atomically(dir_ / "deposit_profile.csv", profile);
 }
 

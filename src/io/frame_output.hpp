@@ -53,8 +53,10 @@ class FrameOutput {
   FramePartial partial(const Particles<Dim>& owned, const BulkExtent& bulk) const;
   FrameDiagnostics diagnostics(const FramePartial& all, const BulkExtent& bulk, double time) const;
   FrameDiagnostics write_measured(const FrameDiagnostics& d, int pieces);
-  // At the end: deposit_profile.csv, or on a DEM the hazard maps (maps/*.tif).
-  void write_deposit_profile(const Particles<Dim>& p, const Kernel& W) const;
+  // At the end: deposit_profile.csv, or on a DEM the hazard maps (maps/*.tif). Under MPI every
+  // rank calls it with its own material and the reductions over the ranks; rank 0 alone `write`s.
+  void write_deposit_profile(const Particles<Dim>& p, const Kernel& W, const ProfileReduce& reduce = {},
+                             bool write = true) const;
   // On a DEM, the hazard maps' figures for run.json (empty otherwise).
   std::map<std::string, double> hazard_summary() const { return hazard_ ? hazard_->summary() : std::map<std::string, double>{}; }
 

@@ -382,7 +382,7 @@ namespace {
 // Which registry fields are named, and the length of a record of them after its key.
 template <int Dim>
 std::size_t named_fields(std::initializer_list<const char*> fields, std::vector<char>& wanted) {
-  std::size_t length = sizeof(std::uint64_t);
+  std::size_t length = 0;
   Particles<Dim> empty;
   Particles<Dim>::for_each_field(empty, [&](const auto& v, const Field& f) {
     bool w = false;
@@ -395,7 +395,7 @@ std::size_t named_fields(std::initializer_list<const char*> fields, std::vector<
 }  // namespace
 
 template <int Dim>
-Communicator::Bytes Slabs<Dim>::pack_material(const Particles<Dim>& p, std::initializer_list<const char*> fields) const {
+Particles<Dim> Slabs<Dim>::owned_material(const Particles<Dim>& p, std::initializer_list<const char*> fields) const {
   std::vector<char> wanted;
   const std::size_t length = named_fields<Dim>(fields, wanted);
   Bytes mine;
@@ -403,37 +403,21 @@ Communicator::Bytes Slabs<Dim>::pack_material(const Particles<Dim>& p, std::init
     if (ghost_[i]) continue;
     mine.resize(mine.size() + length);
     char* w = mine.data() + mine.size() - length;
-    put(w, key_[i]);
     std::size_t k = 0;
     Particles<Dim>::for_each_field(p, [&](const auto& v, const Field&) {
       if (wanted[k++]) put(w, v[i]);
     });
   }
-  return mine;
-}
-
-template <int Dim>
-Particles<Dim> Slabs<Dim>::gather_packed(Bytes mine, std::initializer_list<const char*> fields) const {
-  std::vector<char> wanted;
-  const std::size_t length = named_fields<Dim>(fields, wanted);
-  const Bytes all = comm_.gather(mine);
-  mine = Bytes{};
-  const std::size_t n = all.size() / length;
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> order(n);  // (key, record)
-  for (std::size_t j = 0; j < n; ++j) {
-    const char* r = all.data() + j * length;
-    order[j] = {take<std::uint64_t>(r), static_cast<std::uint32_t>(j)};
-  }
-  std::sort(order.begin(), order.end());
+  const std::size_t n = mine.size() / length;
   Particles<Dim> q;
   q.n_material = n;
-  std::size_t offset = sizeof(std::uint64_t), k = 0;  // of the field in a record
+  std::size_t offset = 0, k = 0;  // of the field in a record
   Particles<Dim>::for_each_field(q, [&](auto& v, const Field&) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     if (!wanted[k++]) return;
     v.reserve(n);
-    for (const auto& [key, j] : order) {
-      const char* r = all.data() + j * length + offset;
+    for (std::size_t j = 0; j < n; ++j) {
+      const char* r = mine.data() + j * length + offset;
       v.push_back(take<T>(r));
     }
     offset += sizeof(T);

@@ -85,17 +85,10 @@ class Slabs {
   double local_max_displacement2(const std::vector<V>& x) const;
   // Every rank's owned particles on rank 0, in the serial order; elsewhere empty.
   Particles<Dim> gather(const Particles<Dim>& p) const;
-  // Every rank's owned material on rank 0, in the serial order, with only the named fields
-  // (registry names; the other arrays stay empty: not consistent()); elsewhere empty. For what needs
-  // a few fields of every particle, e.g. the deposit profile x, mass and ρ: ≈ 40 bytes a particle
-  // where gather() takes ≈ 250 (and twice, as records and as arrays).
-  Particles<Dim> gather_material(const Particles<Dim>& p, std::initializer_list<const char*> fields) const {
-    return gather_packed(pack_material(p, fields), fields);
-  }
-  // The same in two halves, so that a rank may free its particles in between: its owned material's
-  // records (the key, then the named fields), and those of every rank as above.
-  Communicator::Bytes pack_material(const Particles<Dim>& p, std::initializer_list<const char*> fields) const;
-  Particles<Dim> gather_packed(Communicator::Bytes mine, std::initializer_list<const char*> fields) const;
+  // This rank's owned material, in key order, with only the named fields (registry names; the other
+  // arrays stay empty: not consistent()). For what needs a few fields of the material, e.g. the
+  // deposit profile x, mass and ρ (reduced over the ranks, diagnostics.hpp): ≈ 40 bytes a particle.
+  Particles<Dim> owned_material(const Particles<Dim>& p, std::initializer_list<const char*> fields) const;
   // This rank's owned particles (material first, each kind in key order: its part of the serial
   // order), with their keys if asked: its piece of a frame or a checkpoint.
   Particles<Dim> owned(const Particles<Dim>& p, std::vector<std::uint64_t>* keys = nullptr) const;

@@ -16,6 +16,7 @@
 #include "io/paraview_script.hpp"
 #include "io/run_record.hpp"
 #include "parallel/communicator.hpp"
+#include "parallel/reductions.hpp"
 #include "solver/interrupts.hpp"
 #include "solver/restart.hpp"
 #include "solver/schedule.hpp"
@@ -195,17 +196,7 @@ std::vector<CheckpointPiece> gather_pieces(const Communicator& comm, const Check
 // there, the extent sent back (~24 bytes a run; no particle gathered).
 template <int Dim>
 BulkExtent bulk_over_ranks(const Communicator& comm, const FrameOutput<Dim>& output, const Particles<Dim>& owned) {
-  const std::vector<BulkRun> mine = output.bulk_runs(owned);
-  const char* at = reinterpret_cast<const char*>(mine.data());
-  const Communicator::Bytes runs = comm.gather(Communicator::Bytes(at, at + mine.size() * sizeof(BulkRun)));
-  BulkExtent bulk{0.0, 0.0};
-  if (comm.rank() == 0) {
-    std::vector<BulkRun> all(runs.size() / sizeof(BulkRun));
-    std::memcpy(all.data(), runs.data(), all.size() * sizeof(BulkRun));
-    bulk = output.bulk_of(std::move(all));
-  }
-  comm.broadcast(bulk.begin), comm.broadcast(bulk.end);
-  return bulk;
+  return bulk_of_ranks(comm, output.bulk_runs(owned), [&](std::vector<BulkRun> all) { return output.bulk_of(std::move(all)); });
 }
 
 template <int Dim>
@@ -299,8 +290,8 @@ void write_after_failure(Write&& write, const std::function<void(const std::stri
 // Under MPI (more than one rank) every rank runs this loop, writes its pieces of the frames and
 // checkpoints and measures its own particles for the diagnostics (write_frame_over_ranks); rank 0
 // alone writes the other files and shares what decides the loop (the bulk's speed for the at-rest
-// test, a signal, an error). No rank holds every particle: at the end the deposit profile gathers
-// the material's x, mass and ρ on rank 0 (Solver::final_material_positions_and_volumes).
+// test, a signal, an error). No rank holds every particle: at the end the deposit profile is
+// reduced over the ranks from each one's material (profile_reduce).
 template <int Dim>
 RunResult run(const Case& c, const RunOptions& options) {
   const Communicator& comm = Communicator::world();
@@ -388,10 +379,10 @@ RunResult run(const Case& c, const RunOptions& options) {
       result.rank_bytes_sent = comm.each(comm.bytes_sent());
       result.rank_particles = comm.each(static_cast<double>(ghost.size()) - ghosts);
     }
-    const Particles<Dim>& all = solver.final_material_positions_and_volumes();
-    on_all_ranks(comm, [&] {
-      if (root) output.write_deposit_profile(all, solver.kernel());
-    });
+    const Particles<Dim>& mine = solver.final_material_positions_and_volumes();
+    ProfileReduce reduce;
+    if (comm.parallel()) reduce = profile_reduce(comm);
+    on_all_ranks(comm, [&] { output.write_deposit_profile(mine, solver.kernel(), reduce, root); });
     record(status);
   };
   // A frame: serially one VTU; on several ranks write_frame_over_ranks (the simple shear's block

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include <malloc.h>
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -256,13 +255,7 @@ const Particles<Dim>& Solver<Dim>::all_particles() {
 template <int Dim>
 const Particles<Dim>& Solver<Dim>::final_material_positions_and_volumes() {
   if (!slabs_) return p_;
-  std::initializer_list<const char*> fields = {"x", "mass", "rho"};
-  Communicator::Bytes mine = slabs_->pack_material(p_, fields);
-  p_ = Particles<Dim>{}, nbr_ = NeighbourList<Dim>{};
-  for (auto* v : {&drho_dt_, &volume_, &reorder_scratch_}) *v = std::vector<double>{};
-  s_rho2_ = {}, sigma_new_ = {}, order_ = {};
-  malloc_trim(0);  // the freed pages go back to the system, not only to the heap
-  gathered_ = slabs_->gather_packed(std::move(mine), fields);
+  gathered_ = slabs_->owned_material(p_, {"x", "mass", "rho"});  // (the profile is reduced over the ranks)
   return gathered_;
 }
 

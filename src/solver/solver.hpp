@@ -83,10 +83,8 @@ class Solver {
   // Every particle in the serial order: particles() on one rank; under MPI gathered on rank 0 (empty
   // elsewhere; every rank must call it).
   const Particles<Dim>& all_particles();
-  // The end of a run: the material's x, mass and ρ in the serial order (what a deposit profile
-  // reads): particles() on one rank. Under MPI gathered on rank 0 with those fields only
-  // (Slabs::gather_material), every rank having freed its particles and neighbour list first, so
-  // the gathered arrays take their place: nothing may step, or read the particles, after this.
+  // The end of a run: the material's x, mass and ρ (what a deposit profile reads): particles() on
+  // one rank; under MPI this rank's owned material with those fields only (Slabs::owned_material).
   const Particles<Dim>& final_material_positions_and_volumes();
   bool ghost(std::size_t i) const { return slabs_ && slabs_->ghost()[i]; }
   // The decomposition under MPI (more than one rank); nullptr on one rank.

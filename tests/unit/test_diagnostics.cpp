@@ -221,3 +221,93 @@ TEST_CASE("a frame measured in parts (MPI ranks) gives the whole set's figures t
   CHECK(whole.stress_free_fraction == Approx(1.0 / 3.0).margin(0.02));
   CHECK(whole.kinetic_energy > 0.0);
 }
+
+namespace {
+// The deposit profile as it was evaluated before it was reduced over the ranks (diagnostics.hpp):
+// the colour function summed in doubles over every source within the support in x, each column
+// from above the highest source down. The reference for the fixed-point, cell-binned version.
+template <int Dim>
+std::vector<ProfilePoint> direct_profile(const Particles<Dim>& p, const Kernel& W, double dx, double end) {
+  const double support = W.support(), step_x = 0.5 * dx, step_y = 0.125 * dx;
+  double z_c = 0.0;
+  for (std::size_t a = 0; a < p.n_material; ++a) z_c += p.x[a][Dim - 1] / static_cast<double>(p.n_material);
+  std::vector<std::array<double, 4>> src;  // x, y, dz, V
+  double y_top = 0.0;
+  for (std::size_t a = 0; a < p.n_material; ++a) {
+    const double x = p.x[a].x(), y = p.x[a].y(), dz = Dim == 3 ? p.x[a][Dim - 1] - z_c : 0.0;
+    if (x > end || x < 0.0 || std::abs(dz) >= support) continue;
+    y_top = std::max(y_top, y);
+    for (const double sx : {1.0, -1.0})
+      for (const double sy : {1.0, -1.0})
+        if ((sx > 0 || x < support) && (sy > 0 || y < support)) src.push_back({sx * x, sy * y, dz, p.mass[a] / p.rho[a]});
+  }
+  const auto n_x = static_cast<std::size_t>(std::floor((end + support) / step_x)) + 1;
+  const auto n_y = static_cast<long>(std::ceil((y_top + support) / step_y));
+  std::vector<ProfilePoint> out(n_x);
+  for (std::size_t k = 0; k < n_x; ++k) {
+    const double x = static_cast<double>(k) * step_x;
+    auto c = [&](double y) {
+      double sum = 0.0;
+      for (const auto& b : src)
+        if (b[0] >= x - support && b[0] < x + support) sum += b[3] * W.W(std::hypot(x - b[0], y - b[1], b[2]));
+      return sum;
+    };
+    double height = 0.0, c_above = 0.0;
+    for (long j = n_y; j >= 0; --j) {
+      const double y = static_cast<double>(j) * step_y, cj = c(y);
+      if (cj >= 0.5) {
+        height = j == n_y ? y : y + step_y * (cj - 0.5) / (cj - c_above);
+        break;
+      }
+      c_above = cj;
+    }
+    out[k] = {x, height};
+  }
+  return out;
+}
+}  // namespace
+
+TEST_CASE("the deposit profile in fixed point is the direct sum's", "[diagnostics]") {
+  // A heap sloping from 0.1 m at the back wall to nothing at 0.3 m, its lattice jittered by up to
+  // Δx/4 and its volumes by ±10 %, with two grains thrown up above it: the direct double sums and
+  // the fixed-point ones (integers of 2⁻⁵⁶, with c ≈ 1 and ~50 terms: ~10⁻¹⁵ apart) give the same
+  // profile to ~10⁻¹² of Δx; a wrong start of the scan (a column's highest source) or a cell
+  // missed by the binning moves it by more than 10⁻⁴ Δx.
+  const double dx = 0.005, gap = 0.012;
+  std::uint64_t seed = 12345;
+  auto uniform = [&] {  // in [−1, 1)
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) / 4503599627370496.0 - 1.0;
+  };
+  for (const int dim : {2, 3}) {
+    INFO("dimension " << dim);
+    const Kernel W(KernelType::cubic_spline, 1.2 * dx, dim);
+    Particles<3> p3;
+    Particles<2> p2;
+    for (int i = 0; i < 60; ++i)
+      for (int j = 0; j < 20 - i / 3; ++j)
+        for (int k = 0; k < (dim == 3 ? 5 : 1); ++k) {
+          const double x = (i + 0.5 + 0.25 * uniform()) * dx, y = (j + 0.5 + 0.25 * uniform()) * dx;
+          const double V = std::pow(dx, dim) * (1.0 + 0.1 * uniform());
+          if (dim == 2) p2.add(Vec<2>(x, y), V, 1.0, Tensor3::Zero(), Kind::material);
+          else p3.add(Vec<3>(x, y, (k + 0.5 + 0.25 * uniform()) * dx), V, 1.0, Tensor3::Zero(), Kind::material);
+        }
+    for (const double x : {0.05, 0.2}) {
+      if (dim == 2) p2.add(Vec<2>(x, 0.2), std::pow(dx, dim), 1.0, Tensor3::Zero(), Kind::material);
+      else p3.add(Vec<3>(x, 0.2, 2.5 * dx), std::pow(dx, dim), 1.0, Tensor3::Zero(), Kind::material);
+    }
+    const auto got = dim == 2 ? deposit_profile(p2, flat, W, dx, gap) : deposit_profile(p3, flat, W, dx, gap);
+    const double end = dim == 2 ? front_position(p2, flat, dx, gap) - 0.5 * dx : front_position(p3, flat, dx, gap) - 0.5 * dx;
+    const auto want = dim == 2 ? direct_profile(p2, W, dx, end) : direct_profile(p3, W, dx, end);
+    REQUIRE(got.size() == want.size());
+    double worst = 0.0;
+    int inside = 0;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      CHECK(got[k].x == want[k].x);
+      worst = std::max(worst, std::abs(got[k].height - want[k].height));
+      inside += want[k].height > 0;
+    }
+    CHECK(inside > 100);
+    CHECK(worst <= 1e-12 * dx);
+  }
+}
