@@ -106,7 +106,8 @@ class Reader {
 };
 
 // The file: magic, version, reserved, payload length, checksum, payload.
-std::string framed(const char (&kind)[8], const std::string& payload) {
+constexpr std::size_t frame_header = 32;  // put in front of the payload in its buffer: reserved, no copy
+std::string framed(const char (&kind)[8], std::string payload) {
   std::string out(kind, sizeof kind);
   Writer h;
   h.pod(checkpoint_format_version);
@@ -114,8 +115,8 @@ std::string framed(const char (&kind)[8], const std::string& payload) {
   h.pod<std::uint64_t>(payload.size());
   h.pod<std::uint64_t>(fnv1a64(payload.data(), payload.size()));
   out += h.bytes();
-  out += payload;
-  return out;
+  payload.insert(0, out);
+  return payload;
 }
 
 std::string read_bytes(const std::filesystem::path& file) {
@@ -208,6 +209,13 @@ void write_particles(Writer& w, const Particles<Dim>& p) {
   w.pod<std::uint64_t>(p.size());
   w.pod<std::uint64_t>(p.n_material);
   Particles<Dim>::for_each_field(p, [&](const auto& v, const Field&) { w.vec(v); });
+}
+
+template <int Dim>
+std::size_t particles_bytes(const Particles<Dim>& p) {  // what write_particles writes
+  std::size_t n = sizeof(std::int32_t) + 2 * sizeof(std::uint64_t);
+  Particles<Dim>::for_each_field(p, [&](const auto& v, const Field&) { n += sizeof(std::uint64_t) + v.size() * sizeof(v[0]); });
+  return n;
 }
 
 template <int Dim>
@@ -370,18 +378,19 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint<Dim>& 
   Writer w;
   write_bookkeeping(w, ck);
   write_particles(w, ck.particles);
-  write_file_atomically(file, framed(magic, w.bytes()));
+  write_file_atomically(file, framed(magic, std::move(w.bytes())));
 }
 
 template <int Dim>
 CheckpointPiece write_checkpoint_piece(const std::filesystem::path& file, const Particles<Dim>& owned,
                                        const std::vector<std::uint64_t>& keys, std::uint64_t case_hash, long steps) {
   Writer w;
+  w.bytes().reserve(frame_header + 3 * sizeof(std::uint64_t) + keys.size() * sizeof(std::uint64_t) + particles_bytes(owned));
   w.pod(case_hash);
   w.pod<std::int64_t>(steps);
   w.vec(keys);
   write_particles(w, owned);
-  const std::string bytes = framed(piece_magic, w.bytes());
+  const std::string bytes = framed(piece_magic, std::move(w.bytes()));
   write_file_atomically(file, bytes);
   return {file.filename().string(), bytes.size(), fnv1a64(bytes.data(), bytes.size())};
 }
@@ -394,7 +403,7 @@ void write_checkpoint_manifest(const std::filesystem::path& file, const Checkpoi
   w.pod<std::int32_t>(Dim);
   w.pod<std::uint64_t>(pieces.size());
   for (const CheckpointPiece& piece : pieces) w.str(piece.file), w.pod(piece.length), w.pod(piece.checksum);
-  write_file_atomically(file, framed(manifest_magic, w.bytes()));
+  write_file_atomically(file, framed(manifest_magic, std::move(w.bytes())));
 }
 
 template <int Dim>

@@ -175,6 +175,7 @@ void Slabs<Dim>::distribute_built(Particles<Dim>& p, const std::function<Particl
   if (cuts_.kind() == Decomposition::slabs) return settle(p, owned);
   // RCB: from the slabs (no ghosts yet) to the boxes, cut at equal weights.
   settle(p, owned, false);
+  owned = {};
   cuts_.cut(owned_points(p), std::vector<double>(ranks, 1.0 / static_cast<double>(ranks)));
   move_owned(p);
 }
@@ -216,7 +217,12 @@ void Slabs<Dim>::move_owned(Particles<Dim>& p) {
   std::vector<Bytes> send(comm_.size());
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!ghost_[i]) pack(p, i, send[cuts_.owner(p.x[i])]);
-  settle(p, comm_.exchange(send));
+  // Every owned particle is in `send` now: p goes, and `send` once sent, so that a migration holds
+  // at most two copies of the owned particles (send and received, then received and the new p).
+  p = Particles<Dim>{};
+  std::vector<Bytes> received = comm_.exchange(send);
+  send = {};
+  settle(p, received);
 }
 
 template <int Dim>
@@ -427,17 +433,16 @@ Particles<Dim> Slabs<Dim>::owned_material(const Particles<Dim>& p, std::initiali
 
 template <int Dim>
 Particles<Dim> Slabs<Dim>::owned(const Particles<Dim>& p, std::vector<std::uint64_t>* keys) const {
-  Bytes mine;
   if (keys) keys->clear();
+  Particles<Dim> q;
+  Bytes one;  // a particle at a time: no copy of them all as bytes beside p and q
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (ghost_[i]) continue;
-    pack(p, i, mine);
+    one.clear();
+    pack(p, i, one);
+    append(Record{key_[i], i < p.n_material, one.data()}, q);  // p is in key order, material first
     if (keys) keys->push_back(key_[i]);
   }
-  std::vector<Record> records;
-  read_records(mine, bytes_all_, bytes_material_, records);
-  Particles<Dim> q;
-  for (const Record& rec : records) append(rec, q);  // p is in key order, material first
   return q;
 }
 
