@@ -9,7 +9,7 @@ set -euo pipefail
 gransph=$1
 out=$2
 shift 2
-ranks=("${@:-4 8}")
+ranks=("$@")
 [ $# -gt 0 ] || ranks=(4 8)
 src=$(cd "$(dirname "$0")/.." && pwd)
 mpirun() { nice -n 15 mpiexec --oversubscribe --allow-run-as-root -n "$@"; }
