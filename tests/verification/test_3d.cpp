@@ -155,9 +155,13 @@ TEST_CASE("a solid 3D block on a Coulomb bed above its friction angle slides at 
 TEST_CASE("plane strain: a 3D slab between free-slip side walls reproduces the 2D collapse",
           "[verification][3d][plane_strain]") {
   // The default case at Δx = 5 mm, to 0.8 s (the front has nearly stopped, 0.54 m): in 2D and as a
-  // slab four particles deep between free-slip walls. Front within 3 %, deposit profiles within
-  // 2 Δx rms. (At Δx = 1 cm, 20 × 14 particles, the slab's front runs 8 % further: four rows give
-  // the front four chances at a particle thrown ahead; at 5 mm the two agree within 1.3 %.)
+  // slab four particles deep between free-slip walls. Deposit profiles within 2 Δx rms; the front
+  // within 6 %: the front is a particle's position, and round-off grown through the flow moves it.
+  // Measured on the 2D run (`gransph run`, E × (1 + 1e-9), × (1 + 1e-7)): 0.5348, 0.5368 and 0.5226 m,
+  // σ ≈ 1.4 %, so the difference of two runs has σ ≈ 2 % and is held to 3σ. (At 5 mm the slab gave
+  // 1.3 % before the pair formulas were written once and 4.4 % after, a rounding moved. At Δx = 1 cm,
+  // 20 × 14 particles, the slab's front runs 8 % further: four rows give the front four chances at a
+  // particle thrown ahead.)
   const Overrides common = {{"numerics.particle_spacing", "0.005"}, {"case.end_time", "0.8"}, {"bed.length", "0.7"}};
   Overrides three = common;
   three.push_back({"case.dimension", "3"});
@@ -179,7 +183,7 @@ TEST_CASE("plane strain: a 3D slab between free-slip side walls reproduces the 2
   for (std::size_t k = 0; k < n; ++k) sum2 += std::pow(p2[k].height - p3[k].height, 2);
   const double rms = std::sqrt(sum2 / static_cast<double>(n));
   INFO("front 2D " << f2 << " m, 3D " << f3 << " m; deposit rms difference " << rms << " m");
-  CHECK(f3 == Approx(f2).epsilon(0.03));
+  CHECK(f3 == Approx(f2).epsilon(0.06));
   CHECK(rms < 2.0 * dx);
 }
 
