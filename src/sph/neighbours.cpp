@@ -11,10 +11,22 @@
 
 namespace gransph {
 
+namespace {
+
+// Cells of size `cell` over the particles' bounding box (exact min/max reductions: independent of
+// the thread count): the box's low corner, the cells along each axis and their count. Refuses a
+// non-finite position and a grid of over 64 Mi cells (a particle flown far from the bulk).
 template <int Dim>
-void NeighbourList<Dim>::sort_cells(const std::vector<V>& x, double cell) {
+struct Grid {
+  Vec<Dim> lo;
+  std::array<std::size_t, Dim> cells;
+  std::size_t count;
+};
+
+template <int Dim>
+Grid<Dim> grid_over(const std::vector<Vec<Dim>>& x, double cell) {
+  using V = Vec<Dim>;
   const std::size_t n = x.size();
-  // Bounding box (min/max reductions are exact, so thread-count independent).
   V lo = V::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   bool finite = true;
 #pragma omp parallel
@@ -24,28 +36,36 @@ void NeighbourList<Dim>::sort_cells(const std::vector<V>& x, double cell) {
 #pragma omp for schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
       finite_t = finite_t && x[i].allFinite();
-      lo_t = lo_t.cwiseMin(x[i]);
-      hi_t = hi_t.cwiseMax(x[i]);
+      lo_t = lo_t.cwiseMin(x[i]), hi_t = hi_t.cwiseMax(x[i]);
     }
 #pragma omp critical
-    {
-      lo = lo.cwiseMin(lo_t), hi = hi.cwiseMax(hi_t);
-      finite = finite && finite_t;
-    }
+    lo = lo.cwiseMin(lo_t), hi = hi.cwiseMax(hi_t), finite = finite && finite_t;
   }
   if (!finite || (n > 0 && !(lo.allFinite() && hi.allFinite())))
     throw SimulationError("neighbour search: a particle position is not finite");
   if (n == 0) lo.setZero(), hi.setZero();
-  std::size_t nc = 1;
+  Grid<Dim> g{lo, {}, 1};
   std::string span;
   for (int k = 0; k < Dim; ++k) {
-    cells_[k] = static_cast<std::size_t>((hi[k] - lo[k]) / cell) + 1;
-    nc *= cells_[k];
-    span += (k ? " x " : "") + std::to_string(cells_[k]);
+    g.cells[k] = static_cast<std::size_t>((hi[k] - lo[k]) / cell) + 1;
+    g.count *= g.cells[k];
+    span += (k ? " x " : "") + std::to_string(g.cells[k]);
   }
-  if (nc > 64u * 1024u * 1024u)
+  if (g.count > 64u * 1024u * 1024u)
     throw SimulationError("neighbour search: the particles span " + span +
                           " cells; a particle has flown far from the bulk");
+  return g;
+}
+
+}  // namespace
+
+template <int Dim>
+void NeighbourList<Dim>::sort_cells(const std::vector<V>& x, double cell) {
+  const std::size_t n = x.size();
+  const Grid<Dim> g = grid_over(x, cell);
+  cells_ = g.cells;
+  const V lo = g.lo;
+  const std::size_t nc = g.count;
 
   // Counting sort of particles into cells (stable: ascending index within a cell); the cell
   // index runs fastest along x.
@@ -103,35 +123,11 @@ std::uint32_t NeighbourList<Dim>::grid_cell(const V& x) const {
 
 template <int Dim>
 void NeighbourList<Dim>::bin_boundary(const std::vector<V>& x, std::size_t n_material) {
-  // The grid over every particle's bounding box (exact min/max reductions: thread-count independent).
   const std::size_t n = x.size();
-  V lo = V::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  bool finite = true;
-#pragma omp parallel
-  {
-    V lo_t = lo, hi_t = hi;
-    bool finite_t = true;
-#pragma omp for schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
-      finite_t = finite_t && x[i].allFinite();
-      lo_t = lo_t.cwiseMin(x[i]), hi_t = hi_t.cwiseMax(x[i]);
-    }
-#pragma omp critical
-    lo = lo.cwiseMin(lo_t), hi = hi.cwiseMax(hi_t), finite = finite && finite_t;
-  }
-  if (!finite) throw SimulationError("neighbour search: a particle position is not finite");
-  if (n == 0) lo.setZero(), hi.setZero();
-  std::size_t nc = 1;
-  std::string span;
-  for (int k = 0; k < Dim; ++k) {
-    grid_cells_[k] = static_cast<std::size_t>((hi[k] - lo[k]) / grid_size_) + 1;
-    nc *= grid_cells_[k];
-    span += (k ? " x " : "") + std::to_string(grid_cells_[k]);
-  }
-  if (nc > 64u * 1024u * 1024u)
-    throw SimulationError("neighbour search: the particles span " + span +
-                          " cells; a particle has flown far from the bulk");
-  grid_lo_ = lo;
+  // The grid over every particle's bounding box.
+  const Grid<Dim> g = grid_over(x, grid_size_);
+  grid_cells_ = g.cells, grid_lo_ = g.lo;
+  const std::size_t nc = g.count;
   b_cell_.resize(n - n_material);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = n_material; i < n; ++i) b_cell_[i - n_material] = grid_cell(x[i]);
