@@ -25,6 +25,7 @@ add_library(gransph_solver STATIC
   solver/interrupts.cpp
   solver/restart.cpp
   solver/solver_state.cpp
+  solver/periodic.cpp
   io/checkpoint.cpp
   diagnostics/diagnostics.cpp
   diagnostics/deposit_profile.cpp

@@ -51,6 +51,7 @@ struct Case {
   double inclination, length, bed_friction_angle, wall_height;
   std::string condition;  // "no-slip" | "free-slip" | "friction"
   bool front_wall, back_wall;
+  bool periodic;  // the material and the bed repeat every bed.length along the bed (docs/method.md §3.5)
   // A terrain profile: the bed through these world points (x, y) [m] (empty: a straight bed of
   // bed.length at bed.inclination), inline or from the CSV file bed.profile_file.
   std::vector<std::array<double, 2>> profile;

@@ -99,6 +99,31 @@ void check_collapse(const Case& c, const Context& x) {
     x.fail("bed", "wall_height", fmt::format("{} m is lower than column.height = {} m; allowed: value >= column.height", c.wall_height, c.height));
 }
 
+// A periodic bed (docs/method.md §3, M40): a straight bed with nothing across it, the column filling
+// one period, the period long enough that a particle's images never meet its own support.
+void check_periodic(const Case& c, const Context& x) {
+  if (!c.periodic) return;
+  auto no = [&](const char* section, const char* key, bool set, const char* allowed) {
+    if (set) x.fail(section, key, std::string("is set with bed.periodic = true; allowed: ") + allowed);
+  };
+  no("case", "setup", c.setup != "collapse", "\"collapse\" (a periodic layer)");
+  no("bed", "profile", !c.profile.empty(), "a straight bed (no profile)");
+  no("bed", "surface_file", c.surface != nullptr, "a straight bed (no DEM)");
+  no("bed", "runout_length", c.runout_length > 0.0, "0 (one straight slope)");
+  no("bed", "back_wall", c.back_wall, "false (nothing stands across a periodic bed)");
+  no("bed", "front_wall", c.front_wall, "false (nothing stands across a periodic bed)");
+  no("column", "shape", c.shape != "box", "\"box\"");
+  no("column", "position", c.position > 0.0, "0 (the layer fills the period)");
+  if (std::abs(c.width - c.length) > 1e-9 * c.length)
+    x.fail("column", "width", fmt::format("{} m differs from bed.length = {} m, the period; allowed: column.width = "
+                                        "bed.length with bed.periodic = true", c.width, c.length));
+  const double support = 2.0 * c.smoothing_length();
+  if (c.length < 3.0 * support)
+    x.fail("bed", "length", fmt::format("{} m is shorter than three kernel supports (3 × 2h = {:.4g} m), too short a "
+                                      "period; allowed: value >= {:.4g} m with bed.periodic = true", c.length,
+                                      3.0 * support, 3.0 * support));
+}
+
 // The numerical parameters against each other.
 void check_numerics(const Case& c, const Context& x) {
   // Explicit diffusion of the stress, D = ζ h c_p over Δt = C_cfl h/c_p: D Δt/h² = ζ C_cfl. Measured on
@@ -179,6 +204,7 @@ void check_consistency(const Case& c, const Context& x) {
   check_keys(c, x);
   check_spacing(c, x);
   check_collapse(c, x);
+  check_periodic(c, x);
   check_numerics(c, x);
   check_material(c, x);
 }

@@ -97,10 +97,14 @@ void add_column(const Case& c, const Bed& bed, const Lattice& l, Particles<Dim>&
   const Bed::P col_normal = bed.normal(s_col + 0.5 * c.width), col_tangent = bed.tangent(s_col + 0.5 * c.width);
   const V g = bed.gravity<Dim>(c.gravity);
   const double g_n = -(g[0] * col_normal.x() + g[1] * col_normal.y());
+  // A periodic layer is an infinite slope: it starts in that slope's equilibrium, the shear
+  // σ_tn = ρ g_t depth balancing gravity along the bed (docs/method.md M40); a column starts without.
+  const double g_t = c.periodic ? g[0] * col_tangent.x() + g[1] * col_tangent.y() : 0.0;
   // The stress of the segment's frame in the computational frame (the first segment's: as it is).
   const bool rotated = bed.segment_index(s_col + 0.5 * c.width) != 0;
   auto geostatic = [&](double depth) {
     Tensor3 s0 = stress(-c.density * g_n * depth, c.k0);
+    s0(0, 1) = s0(1, 0) = c.density * g_t * depth;
     if (rotated) {
       Tensor3 Q = Tensor3::Identity();
       Q(0, 0) = col_tangent.x(), Q(1, 0) = col_tangent.y(), Q(0, 1) = col_normal.x(), Q(1, 1) = col_normal.y();

@@ -144,6 +144,11 @@ const std::vector<Spec>& table() {
        "0: none"},
       {"bed", "back_wall", &Case::back_wall, true, "", -inf, inf, false, false, {},
        "a wall at the bed's start (s = 0); false: the bed just begins there"},
+      {"bed", "periodic", &Case::periodic, false, "", -inf, inf, false, false, {},
+       "periodic along the bed: the layer and the bed repeat every bed.length (an infinite layer on a plane, e.g. "
+       "steady flow down an incline; docs/method.md §3.5); needs a straight bed without walls across it "
+       "(bed.back_wall = false), the column filling it (column.position = 0, column.width = bed.length), one rank; "
+       "the layer starts in the infinite slope's equilibrium, σ_tn = ρ g sin θ · depth"},
       {"bed", "width", &Case::bed_width, Computed{"column.depth (box), bed.length (cylinder)",
        [](Case& c, const Spec&, const Context&) {
          if (c.surface) return;  // the DEM's extent across (the loader, case/terrain.cpp)

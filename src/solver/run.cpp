@@ -320,7 +320,7 @@ RunResult run(const Case& c, const RunOptions& options) {
     frames.emplace(c, dir, solver.kernel(), solver.material());
     frames->set_initial_front(bulk_over_ranks(comm, *frames, owned));
   } else {
-    const Particles<Dim>& initial = solver.particles();
+    const Particles<Dim>& initial = solver.all_particles();
     result.material_particles = initial.n_material;
     result.boundary_particles = initial.n_boundary();
     frames.emplace(c, dir, initial, solver.kernel(), solver.material());

@@ -57,6 +57,9 @@ Solver<Dim>::Solver(const Case& c)
     if (shear)
       throw Error(fmt::format("simple shear runs on one rank only (started with {} ranks): run it without mpirun",
                               comm.size()));
+    if (c.periodic)
+      throw Error(fmt::format("a periodic bed (bed.periodic) runs on one rank for now (started with {} ranks): run it "
+                              "without mpirun", comm.size()));
     // The halo: the search radius and a margin for round-off (a cell of that size straddling a
     // slab edge must lie within it on both sides: parallel/slabs.hpp).
     slabs_ = std::make_unique<Slabs<Dim>>(comm, 1.01 * (kernel_.support() + nbr_.skin()),
@@ -72,6 +75,12 @@ Solver<Dim>::Solver(const Case& c)
     for (auto i : nbr_.cell_order()) if (i < p_.n_material) order.push_back(i);
     for (auto i : nbr_.cell_order()) if (i >= p_.n_material) order.push_back(i);
     p_.reorder(order, reorder_scratch_);
+    if (c.periodic) {
+      // The images cover the search radius (and round-off); the material wraps, so no end to leave by.
+      periodic_ = std::make_unique<PeriodicImages<Dim>>(c.length, 1.01 * (kernel_.support() + nbr_.skin()));
+      domain_.smin = -std::numeric_limits<double>::infinity(), domain_.smax = std::numeric_limits<double>::infinity();
+      periodic_->attach(p_);
+    }
   }
   drho_dt_.assign(p_.n_material, 0.0);
   build_neighbours();
@@ -189,26 +198,53 @@ void Solver<Dim>::kick_drift(double dt) {
 }
 
 template <int Dim>
+void Solver<Dim>::reorder_material() {
+  const std::size_t n = p_.n_material;
+  {
+    Stopwatch sw{timers_.neighbours};
+    nbr_.sort_into_cells(p_.x, kernel_);
+  }
+  std::vector<std::uint32_t>& order = order_;  // kept: no allocation in the step loop
+  order.clear();
+  for (auto i : nbr_.cell_order()) if (i < n) order.push_back(i);
+  for (std::size_t i = n; i < p_.size(); ++i) order.push_back(static_cast<std::uint32_t>(i));
+  p_.reorder(order, reorder_scratch_);
+}
+
+template <int Dim>
 void Solver<Dim>::neighbours() {
   if (slabs_) return parallel_neighbours();
-  const std::size_t n = p_.n_material;
+  if (periodic_) return periodic_neighbours();
   const int every = case_data_.reorder_interval;
   if (every > 0 && steps_ > 0 && steps_ % every == 0) {
-    // Keep material particles in cell order for cache locality (boundary already is). The
-    // order is a function of the positions only; the list is rebuilt for the new indices.
-    {
-      Stopwatch sw{timers_.neighbours};
-      nbr_.sort_into_cells(p_.x, kernel_);
-    }
-    std::vector<std::uint32_t>& order = order_;  // kept: no allocation in the step loop
-    order.clear();
-    for (auto i : nbr_.cell_order()) if (i < n) order.push_back(i);
-    for (std::size_t i = n; i < p_.size(); ++i) order.push_back(static_cast<std::uint32_t>(i));
-    p_.reorder(order, reorder_scratch_);
+    // The order is a function of the positions only; the list is rebuilt for the new indices.
+    reorder_material();
     build_neighbours();
   } else {
     update_neighbours();
   }
+}
+
+// neighbours() on a periodic bed: the images made anew from the real particles, wrapped into the
+// period (solver/periodic.hpp). The list rebuilds itself when the count changed or a particle
+// jumped (a wrap); else the candidates stay valid for the new positions, whichever particle an
+// index now copies (no index has moved skin/2 since the build).
+template <int Dim>
+void Solver<Dim>::periodic_neighbours() {
+  const int every = case_data_.reorder_interval;
+  const bool reorder = every > 0 && steps_ > 0 && steps_ % every == 0;
+  {
+    Stopwatch sw{timers_.neighbours};
+    periodic_->detach(p_);
+    periodic_->wrap(p_);
+  }
+  if (reorder) reorder_material();
+  {
+    Stopwatch sw{timers_.neighbours};
+    periodic_->attach(p_);
+  }
+  if (reorder) build_neighbours();
+  else update_neighbours();
 }
 
 // neighbours() under MPI: at a build of the candidates (some particle moved skin/2, or the periodic
@@ -247,6 +283,7 @@ void Solver<Dim>::parallel_neighbours() {
 
 template <int Dim>
 const Particles<Dim>& Solver<Dim>::all_particles() {
+  if (periodic_) return gathered_ = periodic_->real(p_);
   if (!slabs_) return p_;
   gathered_ = slabs_->gather(p_);
   return gathered_;
@@ -254,6 +291,7 @@ const Particles<Dim>& Solver<Dim>::all_particles() {
 
 template <int Dim>
 const Particles<Dim>& Solver<Dim>::final_material_positions_and_volumes() {
+  if (periodic_) return gathered_ = periodic_->real(p_);
   if (!slabs_) return p_;
   gathered_ = slabs_->owned_material(p_, {"x", "mass", "rho"});  // (the profile is reduced over the ranks)
   return gathered_;

@@ -15,6 +15,7 @@
 #include "material/diffusion.hpp"
 #include "material/material.hpp"
 #include "parallel/slabs.hpp"
+#include "solver/periodic.hpp"
 #include "particles/particles.hpp"
 #include "sph/kernel.hpp"
 #include "sph/neighbours.hpp"
@@ -77,21 +78,25 @@ class Solver {
   // the step's one reduction; on one rank errors were thrown at once.
   Agreed agree(int signal) const;
 
-  // This rank's particles: under MPI its slab's and the ghosts (ghost() tells them apart).
+  // This rank's particles: under MPI its slab's and the ghosts, on a periodic bed with the images
+  // (ghost() tells them apart).
   const Particles<Dim>& particles() const { return p_; }
   Particles<Dim>& particles() { return p_; }
-  // Every particle in the serial order: particles() on one rank; under MPI gathered on rank 0 (empty
-  // elsewhere; every rank must call it).
+  // Every particle in the serial order: particles() on one rank (without the images of a periodic
+  // bed); under MPI gathered on rank 0 (empty elsewhere; every rank must call it).
   const Particles<Dim>& all_particles();
   // The end of a run: the material's x, mass and ρ (what a deposit profile reads): particles() on
   // one rank; under MPI this rank's owned material with those fields only (Slabs::owned_material).
   const Particles<Dim>& final_material_positions_and_volumes();
-  bool ghost(std::size_t i) const { return slabs_ && slabs_->ghost()[i]; }
+  bool ghost(std::size_t i) const { const std::uint8_t* g = ghosts(); return g && g[i]; }
   // The decomposition under MPI (more than one rank); nullptr on one rank.
   const Slabs<Dim>* slabs() const { return slabs_.get(); }
-  // Per particle, whether it is a ghost (nullptr: no ghosts). The phases compute owned particles
-  // only: a ghost's values come from its owner.
-  const std::uint8_t* ghosts() const { return slabs_ ? slabs_->ghost().data() : nullptr; }
+  // Per particle, whether it is a ghost (nullptr: no ghosts): under MPI another rank's, on a periodic
+  // bed an image (solver/periodic.hpp). The phases compute owned particles only: a ghost's values
+  // come from its owner.
+  const std::uint8_t* ghosts() const {
+    return slabs_ ? slabs_->ghost().data() : periodic_ ? periodic_->image().data() : nullptr;
+  }
   const Material& material() const { return material_; }
   const Kernel& kernel() const { return kernel_; }
   const Domain& domain() const { return domain_; }
@@ -136,11 +141,16 @@ class Solver {
   // The largest |u|², |a|², η over this rank's owned material (no reduction), and the limits of them.
   void local_maxima(double m[3]) const;
   StepLimits limits_of(const double m[3]) const;
-  // Under MPI: the ghosts get their owners' values of the fields the next phase reads.
+  // Under MPI (and on a periodic bed): the ghosts get their owners' values of the fields the next
+  // phase reads.
   void forward(std::initializer_list<const char*> fields, Ghosts which) {
     if (slabs_) slabs_->forward(p_, fields, which);
+    else if (periodic_) periodic_->forward(p_, fields, which);
   }
   void parallel_neighbours();
+  void periodic_neighbours();
+  // The material in cell order for cache locality (the boundary already is; the images are not there).
+  void reorder_material();
   // f(i) for each material particle and each boundary row of the neighbour list (in parallel): the
   // particles whose per-particle values a pair sum can read.
   template <class F>
@@ -183,7 +193,8 @@ class Solver {
   std::vector<double> reorder_scratch_;  // scratch of Particles::reorder
   PhaseTimes timers_;
   std::unique_ptr<Slabs<Dim>> slabs_;  // under MPI (more than one rank) only
-  Particles<Dim> gathered_;            // all_particles() under MPI
+  std::unique_ptr<PeriodicImages<Dim>> periodic_;  // on a periodic bed (one rank) only
+  Particles<Dim> gathered_;            // all_particles() under MPI and on a periodic bed
 };
 
 extern template class Solver<2>;

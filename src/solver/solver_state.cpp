@@ -16,7 +16,9 @@ void Solver<Dim>::restore(const SolverState& s, Particles<Dim> particles, std::v
   // Under MPI each rank holds a part of the checkpoint: the sizes are summed over the ranks, and
   // the particles go to their owners in new slabs (Slabs::distribute_read).
   const Particles<Dim>& q = particles;
-  long built[2] = {static_cast<long>(p_.size()), static_cast<long>(p_.n_material)};
+  // (On a periodic bed the real particles: the checkpoint holds no images.)
+  long built[2] = {static_cast<long>(periodic_ ? periodic_->real_size() : p_.size()),
+                   static_cast<long>(periodic_ ? periodic_->real_material() : p_.n_material)};
   long read[2] = {static_cast<long>(q.size()), static_cast<long>(q.n_material)};
   if (slabs_) {
     long owned = 0;
@@ -35,6 +37,7 @@ void Solver<Dim>::restore(const SolverState& s, Particles<Dim> particles, std::v
   }
   p_ = std::move(particles);
   if (slabs_) slabs_->distribute_read(p_, std::move(keys));
+  if (periodic_) periodic_->attach(p_);
   time_ = s.time;
   last_dt_ = s.last_dt;
   steps_ = s.steps;

@@ -253,6 +253,24 @@ TEST_CASE("a restarted simple-shear run (moving frame particles, shear.csv) equa
   }
 }
 
+TEST_CASE("a restarted run on a periodic bed (images, wrapped particles) equals the uninterrupted one",
+          "[robustness][restart][periodic]") {
+  // 0.1 s of the steady-flow layer: about 2 000 steps, particles crossing the period's ends.
+  const Case c = load_case(source_dir + "/cases/steady_flow_incline_mu_i.toml",
+                           {{"case.end_time", "0.1"}, {"case.output_interval", "0.02"},
+                            {"case.checkpoint_interval", "0.03"}, {"numerics.reorder_interval", "50"}});
+  TempDir tmp;
+  const RunResult full = run_case(c, options(tmp.path / "full"));
+  REQUIRE(full.status == "completed");
+  RunOptions o = options(tmp.path / "cut");
+  o.interrupt_after_steps = full.steps * 2 / 3;
+  REQUIRE(run_case(c, o).status == "interrupted");
+  o.interrupt_after_steps = 0;
+  o.restart = true;
+  CHECK(run_case(c, o).status == "completed");
+  require_same_output(tmp.path / "full", tmp.path / "cut");
+}
+
 TEST_CASE("a blow-up stops with the quantity, particle, time and cause, keeping the last good state",
           "[robustness][blowup]") {
   TempDir tmp;

@@ -114,6 +114,13 @@ TEST_CASE("bad case files name the file, the key and what is allowed", "[case]")
   CHECK_THAT(error_of(with("numerics", "stress_diffusion = 2.0")),
              Contains("[numerics] stress_diffusion") && Contains("stress_diffusion × cfl <= 0.1"));
   CHECK_NOTHROW(load_case_from_string(with("numerics", "stress_diffusion = 0.15"), "cases/ok.toml"));
+  // a periodic bed: nothing across it, the column filling the period, a period of at least 3 supports
+  const std::string periodic = with("bed", "periodic = true\nback_wall = false");
+  CHECK_THAT(error_of(with("bed", "periodic = true")), Contains("[bed] back_wall") && Contains("allowed: false"));
+  CHECK_THAT(error_of(periodic), Contains("[column] width") && Contains("column.width = bed.length"));
+  CHECK_NOTHROW(load_case_from_string(periodic, "cases/ok.toml", {{"column.width", "0.5"}}));
+  CHECK_THAT(error_of(periodic, {{"column.width", "0.02"}, {"bed.length", "0.02"}}),
+             Contains("[bed] length") && Contains("three kernel supports"));
   CHECK_THAT(error_of(minimal, {parse_override("numerics.particle_spacing=0.003")}),
              Contains("--set numerics.particle_spacing=0.003") && Contains("whole particles"));
   CHECK_THAT(error_of(minimal, {parse_override("column.k0=0.05")}), Contains("[column] k0") && Contains("yield surface"));

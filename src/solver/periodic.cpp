@@ -1,0 +1,126 @@
+#include "solver/periodic.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <type_traits>
+
+namespace gransph {
+
+namespace {
+// v's first n entries become v[order[0]], …, v[order[n−1]] (order may repeat an index and n may
+// exceed v's size), through a scratch buffer of doubles (every field is an array of 8-byte words).
+template <class T>
+void gather_field(std::vector<T>& v, const std::uint32_t* order, std::size_t n, std::vector<double>& scratch) {
+  static_assert(sizeof(T) % sizeof(double) == 0 && alignof(T) <= 16);
+  const std::size_t words = n * (sizeof(T) / sizeof(double));
+  if (scratch.size() < words) scratch.resize(words);
+  T* tmp = reinterpret_cast<T*>(scratch.data());
+  for (std::size_t k = 0; k < n; ++k) tmp[k] = v[order[k]];
+  v.resize(n);
+  std::copy(tmp, tmp + n, v.begin());
+}
+}  // namespace
+
+template <int Dim>
+void PeriodicImages<Dim>::gather(Particles<Dim>& p, std::size_t n_material) const {
+  Particles<Dim>::for_each_field(p, [&](auto& v, const Field& f) {
+    gather_field(v, order_.data(), f.range == FieldRange::all ? order_.size() : n_material, scratch_);
+  });
+  p.n_material = n_material;
+}
+
+template <int Dim>
+void PeriodicImages<Dim>::detach(Particles<Dim>& p) {
+  if (images() == 0) return;
+  order_.clear();
+  for (std::size_t a = 0; a < real_material_; ++a) order_.push_back(static_cast<std::uint32_t>(a));
+  for (std::size_t d = 0; d < real_boundary_; ++d) order_.push_back(static_cast<std::uint32_t>(p.n_material + d));
+  gather(p, real_material_);
+  material_images_ = 0;
+  material_source_.clear(), boundary_source_.clear(), material_shift_.clear(), boundary_shift_.clear();
+  image_.assign(p.size(), 0);
+}
+
+template <int Dim>
+void PeriodicImages<Dim>::wrap(Particles<Dim>& p) const {
+  const double L = length_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t a = 0; a < p.n_material; ++a) {
+    const double shift = p.x[a][0] < 0.0 ? L : p.x[a][0] >= L ? -L : 0.0;  // (a step moves far less than L)
+    p.x[a][0] += shift, p.x0[a][0] += shift;
+  }
+}
+
+template <int Dim>
+void PeriodicImages<Dim>::attach(Particles<Dim>& p) {
+  const double L = length_, halo = halo_;
+  real_material_ = p.n_material, real_boundary_ = p.n_boundary();
+  // Images of the particles within the halo of an end: at x + L near the far end, at x − L near x = 0.
+  auto images_of = [&](std::size_t begin, std::size_t end, std::vector<std::uint32_t>& source,
+                       std::vector<double>& shift) {
+    source.clear(), shift.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      const double x = p.x[i][0];
+      if (x < halo) source.push_back(static_cast<std::uint32_t>(i)), shift.push_back(L);
+      else if (x >= L - halo) source.push_back(static_cast<std::uint32_t>(i)), shift.push_back(-L);
+    }
+  };
+  images_of(0, real_material_, material_source_, material_shift_);
+  images_of(p.n_material, p.size(), boundary_source_, boundary_shift_);
+  material_images_ = material_source_.size();
+  order_.clear();
+  for (std::size_t a = 0; a < real_material_; ++a) order_.push_back(static_cast<std::uint32_t>(a));
+  order_.insert(order_.end(), material_source_.begin(), material_source_.end());
+  for (std::size_t d = 0; d < real_boundary_; ++d) order_.push_back(static_cast<std::uint32_t>(real_material_ + d));
+  order_.insert(order_.end(), boundary_source_.begin(), boundary_source_.end());
+  gather(p, real_material_ + material_images_);
+  // The boundary sources in the new indexing (the material images now precede the boundary).
+  for (std::uint32_t& s : boundary_source_) s += static_cast<std::uint32_t>(material_images_);
+  image_.assign(p.size(), 0);
+  for (std::size_t k = 0; k < material_images_; ++k) {
+    image_[real_material_ + k] = 1;
+    p.x[real_material_ + k][0] += material_shift_[k];
+  }
+  const std::size_t first_boundary_image = p.n_material + real_boundary_;
+  for (std::size_t k = 0; k < boundary_source_.size(); ++k) {
+    image_[first_boundary_image + k] = 1;
+    p.x[first_boundary_image + k][0] += boundary_shift_[k];
+  }
+}
+
+template <int Dim>
+void PeriodicImages<Dim>::forward(Particles<Dim>& p, std::initializer_list<const char*> fields, Ghosts which) const {
+  const bool material = which != Ghosts::boundary, boundary = which != Ghosts::material;
+  const std::size_t first_boundary_image = p.n_material + real_boundary_;
+  Particles<Dim>::for_each_field(p, [&](auto& v, const Field& f) {
+    bool wanted = false;
+    for (const char* name : fields) wanted = wanted || std::strcmp(name, f.name) == 0;
+    if (!wanted) return;
+    const bool position = std::strcmp(f.name, "x") == 0;
+    auto copy = [&](std::size_t to, std::uint32_t from, double shift) {
+      v[to] = v[from];
+      if constexpr (std::is_same_v<std::decay_t<decltype(v[to])>, Vec<Dim>>)
+        if (position) v[to][0] += shift;
+    };
+    if (material)
+      for (std::size_t k = 0; k < material_images_; ++k)
+        copy(real_material_ + k, material_source_[k], material_shift_[k]);
+    if (boundary && f.range == FieldRange::all)
+      for (std::size_t k = 0; k < boundary_source_.size(); ++k)
+        copy(first_boundary_image + k, boundary_source_[k], boundary_shift_[k]);
+  });
+}
+
+template <int Dim>
+Particles<Dim> PeriodicImages<Dim>::real(const Particles<Dim>& p) const {
+  Particles<Dim> q = p;
+  if (images() == 0) return q;
+  PeriodicImages<Dim> copy = *this;
+  copy.detach(q);
+  return q;
+}
+
+template class PeriodicImages<2>;
+template class PeriodicImages<3>;
+
+}  // namespace gransph
