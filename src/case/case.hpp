@@ -90,6 +90,7 @@ struct Case {
   int max_substeps;
   double av_alpha, av_beta, contact_threshold;
   std::string av_pairs;  // the artificial viscosity on "approaching" pairs (Monaghan) or on "all"
+  std::string av_reconstruction;  // "none" | "linear": on the jump the velocity gradients leave (M42)
   double stress_diffusion;  // ζ of the stress diffusion (Feng et al. 2021)
   double density_diffusion;  // δ of the δ-SPH density diffusion (Molteni & Colagrossi 2009)
   int reorder_interval;

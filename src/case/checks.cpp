@@ -143,6 +143,10 @@ void check_numerics(const Case& c, const Context& x) {
   if (c.density_diffusion > 0.0 && c.density_update == "summation")
     x.fail("numerics", "density_diffusion", "acts on the continuity density; allowed: 0 with numerics.density = "
                                           "\"summation\"");
+  if (c.av_reconstruction != "none" && c.diffusion != "artificial_viscosity")
+    x.fail("numerics", "av_reconstruction", fmt::format("\"{}\" shapes the artificial viscosity, which numerics.diffusion = "
+                                                      "\"{}\" does not use; allowed: \"none\", or numerics.diffusion = "
+                                                      "\"artificial_viscosity\"", c.av_reconstruction, c.diffusion));
   if (c.eta_min > c.eta_max)
     x.fail("numerics", "eta_min", fmt::format("{} Pa s exceeds eta_max = {} Pa s; allowed: 0 <= eta_min <= eta_max", c.eta_min, c.eta_max));
   if (!(c.critical_density >= 0.5 * c.density && c.critical_density <= 2.0 * c.density))

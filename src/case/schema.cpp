@@ -254,6 +254,9 @@ const std::vector<Spec>& table() {
        -inf, inf, false, false, {"approaching", "all"},
        "the pairs the artificial viscosity acts on: approaching (Monaghan 1992: it resists compression only) or all (a "
        "bulk viscosity that resists separation as well, so that a material without tension is not dilated by it)"},
+      {"numerics", "av_reconstruction", &Case::av_reconstruction, "none", "", -inf, inf, false, false, {"none", "linear"},
+       "none: the artificial viscosity acts on u_ab·x_ab; linear: on what the two particles' velocity gradients leave "
+       "of it (a linear field, a steady shear, is left alone; particle-scale noise is damped; docs/method.md M42)"},
       {"numerics", "av_beta", &Case::av_beta, 0.0, "", 0.0, 10.0, false, false, {},
        "Monaghan β (diffusion = artificial_viscosity)"},
       {"numerics", "contact_threshold", &Case::contact_threshold,

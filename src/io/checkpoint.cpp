@@ -27,9 +27,9 @@ constexpr std::size_t header_size = 8 + 4 + 4 + 8 + 8;
 // Arrays stored as raw bytes: scalars and Eigen's fixed-size matrices (plain doubles, no padding).
 template <class T>
 constexpr bool plain_data = std::is_trivially_copyable_v<T> || std::is_same_v<T, Vec<2>> ||
-                            std::is_same_v<T, Vec<3>> || std::is_same_v<T, Tensor3>;
+                            std::is_same_v<T, Vec<3>> || std::is_same_v<T, Mat<2>> || std::is_same_v<T, Tensor3>;
 static_assert(sizeof(Vec<2>) == 2 * sizeof(double) && sizeof(Vec<3>) == 3 * sizeof(double) &&
-              sizeof(Tensor3) == 9 * sizeof(double));
+              sizeof(Mat<2>) == 4 * sizeof(double) && sizeof(Tensor3) == 9 * sizeof(double));
 
 class Writer {
  public:

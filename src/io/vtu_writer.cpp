@@ -87,8 +87,10 @@ void add_registry_fields(vtkPointData* point_data, const Particles<Dim>& p, cons
         a->SetTuple3(i, w.x(), w.y(), w.z());
       }
       point_data->AddArray(a);
+    } else if constexpr (!std::is_same_v<T, Tensor3>) {
+      // (a registry field of another type, the 2D velocity gradient, is not written: f.vtu is nullptr)
+      throw Error(std::string("internal: the VTU writer cannot write ") + f.name);
     } else {
-      static_assert(std::is_same_v<T, Tensor3>, "a registry field the VTU writer cannot write");
       auto a = double_array(f.vtu, 6, n);
       for (vtkIdType i = 0; i < n; ++i) {
         const Eigen::Matrix3d s = i < written ? Eigen::Matrix3d(R * v[i] * R.transpose()) : Eigen::Matrix3d::Zero();

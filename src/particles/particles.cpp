@@ -33,6 +33,7 @@ void Particles<Dim>::add(const V& pos, double m, double density, const Tensor3& 
     plastic_strain.push_back(0.0);
     eta.push_back(0.0);
     plastic_shear_rate.push_back(0.0);
+    velocity_gradient.push_back(Mat<Dim>::Zero());
   }
 }
 

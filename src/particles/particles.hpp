@@ -44,6 +44,7 @@ struct Particles {
   std::vector<double> plastic_strain;  // accumulated equivalent plastic strain ε̄_p
   std::vector<double> eta;             // diffusion coefficient used in the last step [Pa s]
   std::vector<double> plastic_shear_rate;  // γ̇ᵖ of the last stress update [1/s] (the material's state)
+  std::vector<Mat<Dim>> velocity_gradient;  // ∇u of the last stress update (∂u_i/∂x_j at (i, j))
 
   // The registry: f(array, Field) for every field, in checkpoint order. (Positions are the VTU's
   // points; displacement, speed, pressure and kind are derived there.)
@@ -57,6 +58,7 @@ struct Particles {
     f(p.plastic_strain, Field{"plastic_strain", material, "plastic_strain", material});
     f(p.eta, Field{"eta", material, "eta", material});
     f(p.plastic_shear_rate, Field{"plastic_shear_rate", material, "plastic_shear_rate", material});
+    f(p.velocity_gradient, Field{"velocity_gradient", material});
   }
 
   std::size_t size() const { return x.size(); }

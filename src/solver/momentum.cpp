@@ -37,6 +37,7 @@ void Solver<Dim>::accelerations() {
   // σ of the walls from boundary_stress, η from stress_update (and σ of the material, unchanged
   // since boundary_stress: one exchange instead of two).
   forward({"sigma", "eta"}, Ghosts::all);
+  if (case_data_.av_reconstruction == "linear") forward({"velocity_gradient"}, Ghosts::material);
   Stopwatch sw{timers_.forces};
   const std::size_t n = p_.n_material;
   const bool viscous = diffusion_.model != Diffusion::none && diffusion_.model != Diffusion::artificial_viscosity;
@@ -72,7 +73,7 @@ template <bool Viscous, bool Artificial>
 void Solver<Dim>::momentum() {
   const std::size_t n = p_.n_material;
   const pairs::Dissipation dissipation{0.01 * h_ * h_, h_, c_p_, case_data_.av_alpha, case_data_.av_beta,
-                                       case_data_.av_pairs == "all"};
+                                       case_data_.av_pairs == "all", case_data_.av_reconstruction == "linear"};
   // The side walls of a quasi-2D channel (docs/method.md §6.4): Coulomb friction tan δ_w 2|σ_zz|/W per
   // unit volume against the velocity, at most what stops the particle within the step.
   const bool channel = Dim == 2 && case_data_.channel_width > 0.0 && last_stress_dt_ > 0.0;
@@ -96,7 +97,14 @@ void Solver<Dim>::momentum() {
       const L eta_ab = eta_a + (wall ? pairs::gather<L>(b, [&](auto) { return eta_a; })
                                      : pairs::gather<L>(b, [&](auto j) { return p_.eta[j]; }));
       const L rho_b = pairs::gather<L>(b, [&](auto j) { return p_.rho[j]; });
-      pairs::add_force<Dim, Viscous, Artificial>(acc_q, nb, s_ab, eta_ab, inv_rho_a, rho_a, rho_b, dissipation);
+      L ux_resolved = L(0.0);  // (the artificial viscosity's sum runs one pair at a time: L is double there)
+      if constexpr (Artificial)
+        if (dissipation.reconstruct) {
+          const M& grad_a = p_.velocity_gradient[a];  // a wall's dummy carries a's own gradient
+          ux_resolved = pairs::resolved_ux<Dim>(nb.x_ab, grad_a, wall ? grad_a : p_.velocity_gradient[b[0]]);
+        }
+      pairs::add_force<Dim, Viscous, Artificial>(acc_q, nb, s_ab, eta_ab, inv_rho_a, rho_a, rho_b, ux_resolved,
+                                                 dissipation);
     };
     // One pair: its force alone (as a vector).
     auto force = [&](std::uint32_t q, bool wall) {

@@ -92,17 +92,33 @@ struct Dissipation {
   double eps;                          // 0.01 h² in the denominators
   double h, c_p, alpha, beta;          // Monaghan's artificial viscosity
   bool all_pairs;                      // ... on all pairs, not only approaching ones
+  bool reconstruct;                    // ... on the jump the velocity gradients leave (resolved_ux)
 };
+
+// The part of u_ab·x_ab that the two particles' velocity gradients explain (docs/method.md M42): with
+// s_a = x_ab·∇u_a x_ab and s_b = x_ab·∇u_b x_ab, the velocities reconstructed to the pair's midpoint
+// with van Leer's limiter φ = 4r/(1 + r)², r = s_a/s_b, leave u_ab·x_ab − ½φ(s_a + s_b); ½φ(s_a + s_b) is
+// the harmonic mean 2 s_a s_b/(s_a + s_b), and 0 where the two disagree in sign. A linear field
+// (s_a = s_b = u_ab·x_ab) is left with nothing; particle-scale noise, which no gradient explains, keeps
+// its whole viscosity.
+template <int Dim>
+inline double resolved_ux(const std::array<double, Dim>& x_ab, const Mat<Dim>& grad_a, const Mat<Dim>& grad_b) {
+  double s_a = 0.0, s_b = 0.0;
+  for (int i = 0; i < Dim; ++i)
+    for (int j = 0; j < Dim; ++j) s_a += x_ab[i] * grad_a(i, j) * x_ab[j], s_b += x_ab[i] * grad_b(i, j) * x_ab[j];
+  return s_a * s_b > 0.0 ? 2.0 * s_a * s_b / (s_a + s_b) : 0.0;
+}
 
 // acc += the force per unit mass on particle a from neighbour(s) b:
 //   (1/ρ ∇·σ)_a = Σ_b m_b (σ_a/ρ_a² + σ_b/ρ_b²)·∇_a W_ab                              (I&G 2)
 // with Viscous the term (1/ρ ∇·(η∇u))_a of Morris et al. (1997),
 //   Σ_b V_b (η_a + η_b)/ρ_a (x_ab·∇W)/(r² + 0.01h²) u_ab                               (I&G 12)
 // or with Artificial Monaghan's −Σ_b m_b Π_ab ∇_a W_ab. `s_ab(i, k)` gives σ_a/ρ_a² + σ_b/ρ_b²;
-// eta_ab is η_a + η_b, rho_b the neighbours' density (artificial viscosity only).
+// eta_ab is η_a + η_b, rho_b the neighbours' density and ux_resolved what the artificial viscosity
+// leaves alone of u_ab·x_ab (resolved_ux; 0 without the reconstruction) (artificial viscosity only).
 template <int Dim, bool Viscous, bool Artificial, class L, class S>
 inline void add_force(std::array<L, Dim>& acc, const Neighbour<Dim, L>& b, S&& s_ab, const L& eta_ab,
-                      double inv_rho_a, double rho_a, const L& rho_b, const Dissipation& d) {
+                      double inv_rho_a, double rho_a, const L& rho_b, const L& ux_resolved, const Dissipation& d) {
   std::array<L, Dim> gradW;
   for (int k = 0; k < Dim; ++k) gradW[k] = b.F * b.x_ab[k];
   const L r2 = b.r2();
@@ -111,6 +127,7 @@ inline void add_force(std::array<L, Dim>& acc, const Neighbour<Dim, L>& b, S&& s
   if constexpr (Artificial) {
     L ux = b.u_ab[0] * b.x_ab[0];
     for (int k = 1; k < Dim; ++k) ux += b.u_ab[k] * b.x_ab[k];
+    ux -= ux_resolved;
     const L mu = d.h * ux / (r2 + d.eps);
     Pi = where(acting(d.all_pairs, ux), (-d.alpha * d.c_p * mu + d.beta * mu * mu) / (0.5 * (rho_a + rho_b)));
   }

@@ -116,6 +116,7 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt, const Model& material)
     if constexpr (Summation) drho = (free_surface_summation(nbr_.mass_sum(a), p_.rho[a], rho0_) - p_.rho[a]) / dt;
     drho_dt_[a] = drho;
     if constexpr (Corrected) correct_gradient(grad_u, A);
+    p_.velocity_gradient[a] = grad_u;  // (for the momentum's reconstructed artificial viscosity)
     // Of the dimension (plane strain in 2D: the z components are zero).
     const M strain_rate = 0.5 * (grad_u + grad_u.transpose());  // (I&G 4)
     const M spin = 0.5 * (grad_u - grad_u.transpose());         // (I&G 5)

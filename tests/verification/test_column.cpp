@@ -72,10 +72,13 @@ std::string slurp(const fs::path& p) {
 // density starts at ρ_c(1 + p₀/K) and stays there at rest, so σ_yy does), for both models.
 TEST_CASE("a column at rest in a box keeps the geostatic state and stays above the bed",
           "[verification][geostatic]") {
-  const Overrides variants[] = {{}, {{"material.pressure", "\"state\""}}, {{"material.model", "\"mu_i\""}}};
+  const Overrides variants[] = {{},
+                                {{"material.pressure", "\"state\""}},
+                                {{"material.model", "\"mu_i\""}},
+                                {{"material.model", "\"mu_i\""}, {"numerics.av_reconstruction", "\"linear\""}}};
   for (const Overrides& ov : variants) {
     const Case c = load_case_from_string(box, "box.toml", ov);
-    INFO("model " << c.material_model << ", pressure " << c.pressure);
+    INFO("model " << c.material_model << ", pressure " << c.pressure << ", av_reconstruction " << c.av_reconstruction);
     Solver<2> s(c);
     run_to(s, 0.15);  // ≈ 60 P-wave transits of the column
     const Particles<2>& p = s.particles();
