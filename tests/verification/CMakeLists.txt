@@ -6,6 +6,7 @@ add_executable(verification_tests
   test_terrain.cpp
   test_mu_i.cpp
   test_bagnold.cpp
+  test_mu_i_block.cpp
   test_terrain_3d.cpp
 )
 target_link_libraries(verification_tests PRIVATE gransph_solver gransph_reference gransph_catch_main VTK::IOXML VTK::CommonDataModel)
