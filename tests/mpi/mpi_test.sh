@@ -177,13 +177,15 @@ same_as_serial damaged
 # restart stops, exit 2, naming both.
 mpirun 3 "$gransph" run "$case_file" --out "$tmp/missing" --threads 1 "${half[@]}"
 newest=$(ls -t "$tmp/missing"/checkpoint_?.bin | head -1)
+# (named now: a copy's times are the copy's, and the restart below rewrites the originals)
+older_name=$(basename "$(ls -t "$tmp/missing"/checkpoint_?.bin | tail -1)")
 rm "${newest%.bin}.2.bin"
-cp -r "$tmp/missing" "$tmp/missing_both"
+cp -a "$tmp/missing" "$tmp/missing_both"
 mpirun 2 "$gransph" run "$case_file" --restart "$tmp/missing" --threads 1 "${sets[@]}" 2> "$tmp/err" > /dev/null
 grep -q "refusing checkpoint ${newest%.bin}.2.bin: missing: the piece that the manifest $newest lists" "$tmp/err" ||
   { cat "$tmp/err" >&2; fail "missing: the missing piece was not named"; }
 same_as_serial missing
-older=$(ls -t "$tmp/missing_both"/checkpoint_?.bin | tail -1)
+older="$tmp/missing_both/$older_name"
 rm "${older%.bin}.1.bin"
 set +e
 mpirun 2 "$gransph" run "$case_file" --restart "$tmp/missing_both" --threads 1 "${sets[@]}" 2> "$tmp/err" > /dev/null
