@@ -7,7 +7,7 @@
 // The solver computes in the frame of the bed's first segment: x along it, y normal to it (z across
 // in 3D), gravity g(sin θ₀, −cos θ₀). Today's straight inclined bed is a one-segment polyline, for
 // which that frame is the bed frame and the queries are the coordinates themselves, to the bit
-// (x = s, y = n). The terrain issue adds profiles of more points; the queries already handle them.
+// (x = s, y = n); a terrain profile is a polyline of more points.
 #include <vector>
 
 #include <Eigen/Dense>
