@@ -33,9 +33,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(GDAL REQUIRED)  # DEMs in (bed.surface_file) and hazard maps out, as GeoTIFF
 # One find_package for VTK with every component any target uses (the renderer's components bring
 # imported dependencies — X11, GLEW, Freetype — that must be visible where VTK is found).
-set(GRANSPH_VTK_COMPONENTS CommonCore CommonDataModel IOXML)
+set(GRANSPH_VTK_COMPONENTS CommonCore CommonDataModel IOXML IOXMLParser)
 if(GRANSPH_RENDER)
-  list(APPEND GRANSPH_VTK_COMPONENTS CommonExecutionModel CommonMisc IOCore IOXMLParser IOImage
+  list(APPEND GRANSPH_VTK_COMPONENTS CommonExecutionModel CommonMisc IOCore IOImage
        RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
        ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2)
 endif()
@@ -57,16 +57,28 @@ if(NOT GRANSPH_GIT_REVISION)
   set(GRANSPH_GIT_REVISION "unknown")
 endif()
 
+# The layers, each a folder (a ctest, `layers`, checks that no include goes up):
+#   src/       gransph_solver    the solver library (and its two small header/leaf targets below)
+#   analysis/  gransph_analysis  frames read back, slip surfaces, the report's studies
+#   render/    gransph_render    pictures: scenes, colour maps, OSMesa, PNG, mp4, the report's charts
+#   cli/       gransph           the command line: the one place that includes CLI11
+
 # Analytic reference values (header-only, src/reference/analytic.hpp, only <cmath>): the solver
-# library, the tests and the report (render/) all link it, so it is defined before either.
+# library, the analysis and the tests all link it.
 add_library(gransph_reference INTERFACE)
 target_include_directories(gransph_reference INTERFACE ${PROJECT_SOURCE_DIR}/src)
 
-# The renderer first, so the command line can link it; the solver library never does.
+# The one atomic writer (src/io/atomic_file): every file the solver, the analysis and the renderer
+# write is whole or absent.
+add_library(gransph_atomic_file STATIC src/io/atomic_file.cpp)
+target_include_directories(gransph_atomic_file PUBLIC ${PROJECT_SOURCE_DIR}/src)
+
+add_subdirectory(src)
+add_subdirectory(analysis)
 if(GRANSPH_RENDER)
   add_subdirectory(render)
 endif()
-add_subdirectory(src)
+add_subdirectory(cli)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -1,4 +1,4 @@
-# The solver library: everything but the command line. It never links rendering.
+# The solver library: everything the solver is (the command line is cli/, the analysis analysis/).
 add_library(gransph_solver STATIC
   sph/kernel.cpp
   bed/profile.cpp
@@ -29,7 +29,6 @@ add_library(gransph_solver STATIC
   io/checkpoint.cpp
   diagnostics/diagnostics.cpp
   diagnostics/deposit_profile.cpp
-  io/atomic_file.cpp
   io/vtu_writer.cpp
   io/output_folder.cpp
   io/frame_output.cpp
@@ -43,7 +42,7 @@ add_library(gransph_solver STATIC
 )
 target_include_directories(gransph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gransph_solver
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus fmt::fmt
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus fmt::fmt gransph_atomic_file
   PRIVATE gransph_reference nlohmann_json::nlohmann_json GDAL::GDAL VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(gransph_solver PRIVATE GRANSPH_GIT_REVISION="${GRANSPH_GIT_REVISION}")
 if(GRANSPH_MPI)
@@ -52,10 +51,3 @@ if(GRANSPH_MPI)
 endif()
 # SPH loops on Eigen fixed-size types want inlining and no aliasing checks.
 target_compile_options(gransph_solver PRIVATE $<$<CONFIG:Release>:-O3>)
-
-add_executable(gransph cli/main.cpp)
-target_link_libraries(gransph PRIVATE gransph_solver CLI11::CLI11)
-if(TARGET gransph_render AND TARGET gransph_report)
-  target_link_libraries(gransph PRIVATE gransph_render gransph_report)
-  target_compile_definitions(gransph PRIVATE GRANSPH_HAVE_RENDER)
-endif()

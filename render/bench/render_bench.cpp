@@ -4,7 +4,7 @@
 #include "gransph/render/render.hpp"
 #include "synthetic_series.hpp"
 
-#include "frame_data.hpp"
+#include "draw_data.hpp"
 #include "png_file.hpp"
 #include "scene.hpp"
 
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
 
   // Where a steady-state frame goes.
   const std::vector<std::string> fields{"plastic_strain"};
-  FrameData f0 = read_frame(series / "frames" / "bench_000000.vtu", fields);
+  DrawData f0 = read_draw_data(series / "frames" / "bench_000000.vtu", fields);
   const double r = 0.72 * *infer_spacing(f0);
   View2D view = fit_view({0, 1.6, -0.006, 0.45}, r, 1280, 720);
   const double ts = now();
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
   std::vector<double> t_png(10, 0.0);
   for (int k = 0; k < frames; ++k) {
     double t0 = now();
-    FrameData f = read_frame(series / "frames" / fmt::format("bench_{:06d}.vtu", k), fields);
+    DrawData f = read_draw_data(series / "frames" / fmt::format("bench_{:06d}.vtu", k), fields);
     double t1 = now();
     scene.set_frame(f);
     vtkImageData* image = scene.render(0, fmt::format("bench     plastic strain     t = {:.2f} s", 0.05 * k));

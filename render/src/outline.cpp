@@ -1,17 +1,19 @@
 #include "outline.hpp"
 
-#include "slip.hpp"
+#include "analysis/slip/grid.hpp"
 
 #include <vtkCellArray.h>
 #include <vtkPoints.h>
 
 namespace gransph::render {
 
+namespace slip = analysis::slip;
+
 namespace {
 constexpr double smoothing_ratio = 1.2;  // h/Δx, the solver's default; the ½ level hardly depends on it
 }
 
-vtkSmartPointer<vtkPolyData> material_outline(const FrameData& frame, double spacing) {
+vtkSmartPointer<vtkPolyData> material_outline(const DrawData& frame, double spacing) {
   auto out = vtkSmartPointer<vtkPolyData>::New();
   const vtkIdType n = frame.material ? frame.material->GetNumberOfPoints() : 0;
   if (n == 0 || !(spacing > 0)) return out;

@@ -3,7 +3,7 @@
 // outermost particle rows; corners rounded over about h).
 #pragma once
 
-#include "frame_data.hpp"
+#include "draw_data.hpp"
 
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
@@ -11,6 +11,6 @@
 namespace gransph::render {
 
 // World-frame polylines (z = 0); empty when the frame has no material. `spacing` is Δx.
-vtkSmartPointer<vtkPolyData> material_outline(const FrameData& frame, double spacing);
+vtkSmartPointer<vtkPolyData> material_outline(const DrawData& frame, double spacing);
 
 }  // namespace gransph::render

@@ -1,5 +1,7 @@
 #include "png_file.hpp"
 
+#include "io/atomic_file.hpp"
+
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
@@ -7,11 +9,8 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <stdexcept>
-#include <unistd.h>
+#include <string_view>
 
 namespace fs = std::filesystem;
 
@@ -26,26 +25,8 @@ void write_png(vtkImageData* image, const fs::path& path, int compression) {
   vtkUnsignedCharArray* bytes = writer->GetResult();
   if (!bytes || bytes->GetNumberOfTuples() == 0)
     throw std::runtime_error(fmt::format("{}: cannot encode the PNG", path.string()));
-
-  fs::path tmp = path;
-  tmp += fmt::format(".tmp{}", ::getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f)
-    throw std::runtime_error(fmt::format("{}: cannot write ({})", tmp.string(), std::strerror(errno)));
-  const size_t n = static_cast<size_t>(bytes->GetNumberOfTuples());
-  bool ok = std::fwrite(bytes->GetPointer(0), 1, n, f) == n;
-  int err = errno;
-  if (std::fclose(f) != 0 && ok) ok = false, err = errno;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(fmt::format("{}: cannot write ({})", path.string(), std::strerror(err)));
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(fmt::format("{}: cannot rename into place ({})", path.string(), ec.message()));
-  }
+  write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(bytes->GetPointer(0)),
+                                               static_cast<std::size_t>(bytes->GetNumberOfTuples())));
 }
 
 }  // namespace gransph::render

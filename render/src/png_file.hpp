@@ -7,8 +7,8 @@ class vtkImageData;
 
 namespace gransph::render {
 
-// Encodes `image` as PNG (zlib level `compression`, 0..9) into a temporary file beside `path`,
-// then renames it to `path`. Throws std::runtime_error naming the file on failure.
+// Encodes `image` as PNG (zlib level `compression`, 0..9) and writes it to `path` whole or not at
+// all (io/atomic_file). Throws std::runtime_error naming the file on failure.
 void write_png(vtkImageData* image, const std::filesystem::path& path, int compression);
 
 }  // namespace gransph::render

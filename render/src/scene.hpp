@@ -4,7 +4,7 @@
 #pragma once
 
 #include "colour_maps.hpp"
-#include "frame_data.hpp"
+#include "draw_data.hpp"
 #include "view3d.hpp"
 
 #include <array>
@@ -81,7 +81,7 @@ class Scene {
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
 
-  void set_frame(const FrameData& frame, int panel = 0);
+  void set_frame(const DrawData& frame, int panel = 0);
   // 2D scenes: the slip surfaces drawn over the particles (polylines in the world frame with the
   // cell array kind: 0 the plastic-strain iso-line, red; 1 the dead zone's boundary, black);
   // null or empty: none.
@@ -103,8 +103,9 @@ class Scene {
   const View2D& view() const { return view_; }  // 2D scenes
   std::string gl_version() const;
 
+  struct Impl;  // scene_impl.hpp: the VTK pipeline (for scene.cpp and scene_overlays.cpp)
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
   View2D view_{};
 };

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <string>
 #include <unistd.h>
 
 #include "core/error.hpp"
@@ -13,7 +14,7 @@ std::filesystem::path temporary_name(const std::filesystem::path& target) {
   return target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
 }
 
-void write_file_atomically(const std::filesystem::path& target, const std::string& content) {
+void write_file_atomically(const std::filesystem::path& target, std::string_view content) {
   const auto tmp = temporary_name(target);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw Error("cannot write " + target.string() + ": " + std::strerror(errno));

@@ -1,6 +1,6 @@
 #pragma once
 // The slip-surface iso-values, shared by the case schema (case.slip_threshold's default) and the
-// extraction (render/src/slip_run.cpp, for runs whose run.json predates the key). Measured and
+// extraction (analysis/slip/extract.cpp, for runs whose run.json predates the key). Measured and
 // justified in cases/README.md ("Slip surfaces").
 
 namespace gransph::reference {

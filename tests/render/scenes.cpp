@@ -1,6 +1,7 @@
 #include "scenes.hpp"
 
 #include "scene.hpp"
+#include "reference/analytic.hpp"
 
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
@@ -16,7 +17,7 @@ namespace fs = std::filesystem;
 namespace gransph::render::testing {
 
 std::array<double, 2> rotated(double x, double y, double degrees) {
-  const double a = degrees * M_PI / 180, c = std::cos(a), s = std::sin(a);
+  const double a = degrees * gransph::reference::degree, c = std::cos(a), s = std::sin(a);
   return {c * x - s * y, s * x + c * y};
 }
 

@@ -1,9 +1,9 @@
 // Bad input reaches the user as one clear line naming the file.
 #include "scenes.hpp"
 
-#include "frame_data.hpp"
+#include "draw_data.hpp"
 #include "gransph/render/render.hpp"
-#include "pvd.hpp"
+#include "analysis/pvd.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -11,6 +11,7 @@
 
 namespace fs = std::filesystem;
 using namespace gransph::render;
+using namespace gransph::analysis;
 using namespace gransph::render::testing;
 
 namespace {
@@ -111,7 +112,7 @@ TEST_CASE("a VTU without the field asked for names the file and the array", "[re
   TempDir tmp;
   const fs::path vtu = tmp.path / "noarray.vtu";
   synthetic::write_vtu(vtu, two_blocks(), 0, std::nullopt);
-  CHECK_THROWS_WITH(read_frame(vtu, {"no_such_array"}),
+  CHECK_THROWS_WITH(read_draw_data(vtu, {"no_such_array"}),
                     Catch::Contains("noarray.vtu") && Catch::Contains("'no_such_array'"));
 }
 
@@ -120,6 +121,6 @@ TEST_CASE("the particle spacing is inferred from the bed lattice or read from fi
   const fs::path a = tmp.path / "a.vtu", b = tmp.path / "b.vtu";
   synthetic::write_vtu(a, two_blocks(20), 0, std::nullopt);
   synthetic::write_vtu(b, two_blocks(), 0, 0.0123);
-  CHECK(*infer_spacing(read_frame(a, {"speed"})) == Approx(dx).epsilon(1e-4));
-  CHECK(*infer_spacing(read_frame(b, {"speed"})) == Approx(0.0123));
+  CHECK(*infer_spacing(read_draw_data(a, {"speed"})) == Approx(dx).epsilon(1e-4));
+  CHECK(*infer_spacing(read_draw_data(b, {"speed"})) == Approx(0.0123));
 }

@@ -1,7 +1,8 @@
-// The render flags: parsing and validation.
+// The render flags (cli/render_options.cpp): parsing and validation.
 #include "scenes.hpp"
 
 #include "gransph/render/render.hpp"
+#include "options.hpp"  // cli/
 
 #include <catch2/catch.hpp>
 
@@ -13,7 +14,7 @@ namespace {
 Options parse(std::vector<std::string> args) {
   CLI::App app;
   Options o;
-  add_options(app, o);
+  gransph::cli::add_render_options(app, o);
   std::reverse(args.begin(), args.end());  // CLI11 takes a reversed vector
   app.parse(args);
   return o;

@@ -143,7 +143,7 @@ TEST_CASE("the blank-frame check fires when every particle is off-screen", "[ren
   const auto p = two_blocks();
   const fs::path vtu = tmp.path / "blocks.vtu";
   synthetic::write_vtu(vtu, p, 0, std::nullopt);
-  const FrameData frame = read_frame(vtu, {"plastic_strain"});
+  const DrawData frame = read_draw_data(vtu, {"plastic_strain"});
   // A camera framing a box far from the particles.
   const View2D v = fit_view({10, 11, 10, 11}, 0.72 * dx, 320, 180);
   Scene scene(v, 0.72 * dx, {{"plastic_strain", "plastic strain", "accumulated plastic strain [-]",

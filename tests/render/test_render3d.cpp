@@ -2,8 +2,9 @@
 #include "scenes.hpp"
 
 #include "colour_maps.hpp"
-#include "frame_data.hpp"
+#include "draw_data.hpp"
 #include "gransph/render/render.hpp"
+#include "options.hpp"  // cli/
 #include "scene.hpp"
 #include "view3d.hpp"
 
@@ -63,7 +64,7 @@ std::string error_of(const Options& o) {
 Options parse(std::vector<std::string> args) {
   CLI::App app;
   Options o;
-  add_options(app, o);
+  gransph::cli::add_render_options(app, o);
   std::reverse(args.begin(), args.end());
   app.parse(args);
   return o;
@@ -84,11 +85,11 @@ TEST_CASE("3D frames are told from 2D ones: field data dimension = 3 or a partic
   synthetic::write_vtu(tmp.path / "3d_z.vtu", lifted, 0, dx);
   synthetic::write_vtu(tmp.path / "3d_box.vtu", box3d(), 0, dx);
 
-  CHECK_FALSE(read_frame(tmp.path / "2d.vtu", {"speed"}).is_3d());
-  CHECK_FALSE(read_frame(tmp.path / "2d_dim2.vtu", {"speed"}).is_3d());
-  CHECK(read_frame(tmp.path / "3d_dim3_flat.vtu", {"speed"}).is_3d());
-  CHECK(read_frame(tmp.path / "3d_z.vtu", {"speed"}).is_3d());
-  const FrameData box = read_frame(tmp.path / "3d_box.vtu", {"speed"});
+  CHECK_FALSE(read_draw_data(tmp.path / "2d.vtu", {"speed"}).is_3d());
+  CHECK_FALSE(read_draw_data(tmp.path / "2d_dim2.vtu", {"speed"}).is_3d());
+  CHECK(read_draw_data(tmp.path / "3d_dim3_flat.vtu", {"speed"}).is_3d());
+  CHECK(read_draw_data(tmp.path / "3d_z.vtu", {"speed"}).is_3d());
+  const DrawData box = read_draw_data(tmp.path / "3d_box.vtu", {"speed"});
   CHECK(box.is_3d());
   CHECK(box.z_bounds[0] == Approx(0.5 * dx));
   CHECK(box.z_bounds[1] == Approx(9.5 * dx));

@@ -3,7 +3,7 @@
 #include "scenes.hpp"
 
 #include "colour_maps.hpp"
-#include "frame_data.hpp"
+#include "draw_data.hpp"
 #include "outline.hpp"
 #include "scene.hpp"
 
@@ -73,7 +73,7 @@ TEST_CASE("the initial outline is the colour function's free surface: a block's 
   TempDir tmp;
   const fs::path vtu = tmp.path / "blocks.vtu";
   synthetic::write_vtu(vtu, two_blocks(), 0, dx);
-  const FrameData frame = read_frame(vtu, {});
+  const DrawData frame = read_draw_data(vtu, {});
   auto lines = material_outline(frame, dx);
   // Two blocks: two closed lines.
   REQUIRE(lines->GetNumberOfCells() == 2);

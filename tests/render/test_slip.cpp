@@ -1,10 +1,11 @@
-// Slip surfaces (gransph slip): a synthetic column with a known straight band of plastic strain.
+// Slip surfaces (gransph slip, analysis/slip): a synthetic column with a known straight band of plastic strain.
 #include "scenes.hpp"
 
-#include "gransph/render/slip.hpp"
-#include "pvd.hpp"
+#include "analysis/pvd.hpp"
+#include "analysis/slip/grid.hpp"
+#include "analysis/slip/slip.hpp"
+#include "reference/analytic.hpp"
 #include "scene.hpp"
-#include "slip.hpp"
 
 #include <vtkCellData.h>
 #include <vtkNew.h>
@@ -19,6 +20,7 @@
 
 namespace fs = std::filesystem;
 using namespace gransph::render;
+using namespace gransph::analysis;
 using namespace gransph::render::testing;
 
 namespace {
@@ -30,7 +32,7 @@ constexpr double W = 0.2, H = 0.1, DX = 0.002, h = 1.2 * DX;
 // top at x = 0.15 − H / tan 55° = 0.08 m, well clear of both side faces.
 constexpr double band_x = 0.15, band_deg = 55, band_width = 4 * DX;
 double band_distance(double x, double y) {  // signed, normal to the centre line
-  const double b = band_deg * M_PI / 180;
+  const double b = band_deg * gransph::reference::degree;
   return (x - band_x) * std::sin(b) + y * std::cos(b);
 }
 
@@ -39,7 +41,7 @@ double band_distance(double x, double y) {  // signed, normal to the centre line
 // centres, ±Δx/2), so the points scatter by ~Δx about the true edge; over the fitted length
 // L ≈ (H − 4h) / sin 55° (2h left out at the top and bottom) a systematic tilt of that size
 // turns the line by at most atan(Δx / L) ≈ 1.1°.
-const double angle_tolerance = std::atan(DX / ((H - 4 * h) / std::sin(band_deg * M_PI / 180))) * 180 / M_PI;
+const double angle_tolerance = std::atan(DX / ((H - 4 * h) / std::sin(band_deg * gransph::reference::degree))) / gransph::reference::degree;
 
 // A column on three rows of bed particles; `strain` and `moved` give each material particle's
 // ε̄_p and displacement (x component).

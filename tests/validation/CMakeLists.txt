@@ -6,9 +6,9 @@ target_link_libraries(validation_tests PRIVATE gransph_solver gransph_reference 
 target_compile_definitions(validation_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(validation_tests PROPERTIES LABELS verification)
 
-if(TARGET gransph_report)
+if(TARGET gransph_render)
   add_executable(report_tests test_report.cpp)
-  target_link_libraries(report_tests PRIVATE gransph_report gransph_render_synthetic gransph_catch_main)
+  target_link_libraries(report_tests PRIVATE gransph_cli gransph_render_synthetic gransph_catch_main)
   catch_discover_tests(report_tests PROPERTIES LABELS render ENVIRONMENT "DISPLAY=")
 
   add_test(NAME validation_suite

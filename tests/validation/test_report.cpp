@@ -9,12 +9,12 @@
 #include <string>
 #include <unistd.h>
 
-#include "gransph/render/report.hpp"
+#include "options.hpp"  // cli/: the report with the renderer's charts
 #include "synthetic_series.hpp"
 
 namespace fs = std::filesystem;
-using gransph::render::ReportOptions;
-using gransph::render::run_report;
+using gransph::analysis::ReportOptions;
+using gransph::cli::run_report;
 
 namespace {
 std::string slurp(const fs::path& p) {

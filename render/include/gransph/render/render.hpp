@@ -16,8 +16,6 @@
 //         2D pictures carry a scale bar in metres and the bed's frame (s along, n normal).
 #pragma once
 
-#include <CLI/CLI.hpp>
-
 #include <optional>
 #include <string>
 #include <utility>
@@ -34,7 +32,7 @@ struct Clip {
 
 struct Options {
   std::string out_dir;                  // a run's output folder (holds <case>.pvd and frames/)
-  std::vector<std::string> fields{"plastic_strain", "speed"};
+  std::vector<std::string> fields{"plastic_strain", "speed"};  // arrays of fields.hpp's table
   int width = 1280, height = 720;
   std::optional<std::pair<double, double>> range; // --range MIN:MAX; default 0..sequence max
   bool log = false;                     // --log (plastic strain log colour scale)
@@ -47,13 +45,7 @@ struct Options {
   bool quiet = false;
 };
 
-// Register the render flags on a CLI11 (sub)command: positional OUTDIR,
-// --field plastic_strain|speed|pressure|density|displacement|eta|all, --size WxH, --range MIN:MAX,
-// --log, --every N, --mp4, --clip AXIS=VALUE, --slip, --outline, --beside OUTDIR2.
-// Values are validated as they are parsed (CLI::ValidationError with a clear message).
-void add_options(CLI::App& cmd, Options& opts);
-
-// Render; returns 0 on success. Throws std::runtime_error with one clear line (naming the file
+// The flags are cli/render_options.cpp's. Render; returns 0 on success. Throws std::runtime_error with one clear line (naming the file
 // and what is wrong) on failure.
 int run(const Options& opts);
 
