@@ -107,30 +107,22 @@ Checkpoint<Dim> checkpoint_of(const Solver<Dim>& solver, const Particles<Dim>& a
   return ck;
 }
 
+// The record so far (`result`) with what the solver and the output know: run.json's contents.
 template <int Dim>
 RunRecord record_of(const std::string& status, const RunResult& result, const Solver<Dim>& solver,
                     const FrameOutput<Dim>& output, int restarts, const std::string& command_line) {
-  RunRecord r;
-  r.status = status, r.stop_reason = result.stop_reason;
-  r.material_particles = result.material_particles, r.boundary_particles = result.boundary_particles;
+  RunRecord r = result;
+  r.status = status;
   r.steps = solver.steps(), r.simulated_time = solver.time();
-  r.wall_seconds = result.wall_seconds, r.particle_steps_per_second = result.particle_steps_per_second;
-  r.step_seconds = result.step_seconds;
   r.frames = output.frames();
   r.p_wave_speed = solver.p_wave_speed(), r.smoothing_length = solver.kernel().h();
   const PhaseTimes& t = solver.timers();
   r.phase_seconds = {{"neighbours", t.neighbours}, {"boundary", t.boundary},       {"stress", t.stress},
                      {"forces", t.forces},         {"integration", t.integration}, {"output", output.seconds()}};
-  r.checkpoint = result.checkpoint, r.checkpoint_time = result.checkpoint_time;
-  r.restarts = restarts, r.restarted_from = result.restarted_from;
+  r.restarts = restarts;
   r.command_line = command_line;
-  r.time_step = result.time_step;
   if (const Slabs<Dim>* slabs = solver.slabs())
     r.ranks = slabs->comm().size(), r.rebalances = slabs->rebalances();
-  r.rank_phase_seconds = result.rank_phase_seconds, r.rank_communication_seconds = result.rank_communication_seconds;
-  r.rank_peak_rss_bytes = result.rank_peak_rss_bytes;
-  r.rank_particles = result.rank_particles, r.rank_ghosts = result.rank_ghosts;
-  r.rank_bytes_sent = result.rank_bytes_sent;
   r.hazard_maps = output.hazard_summary();
   return r;
 }

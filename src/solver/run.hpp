@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "case/case.hpp"
-#include "io/run_record.hpp"  // git_revision()
+#include "io/run_record.hpp"  // RunRecord, git_revision()
 
 namespace gransph {
 
@@ -39,30 +39,10 @@ struct RunOptions {
   long interrupt_after_steps = 0;
 };
 
-struct RunResult {
+// The run's record (run.json, io/run_record.hpp), where it was written and what stopped it.
+struct RunResult : RunRecord {
   std::filesystem::path out_dir;
-  std::string status;       // "completed", "interrupted", or "failed: ..."
-  std::string stop_reason;  // "end_time", "at_rest", "SIGINT"/"SIGTERM", or the error
-  long steps = 0;
-  double simulated_time = 0, wall_seconds = 0, particle_steps_per_second = 0;
-  // Wall seconds of the steps alone (this process; setup, frames and checkpoints not counted): the
-  // stepping rate is material particles × steps / step_seconds.
-  double step_seconds = 0;
-  // Under MPI, per rank (gathered as the run ends): seconds in the phases of the step, and in
-  // collective calls (waits included). Empty on one rank.
-  std::vector<double> rank_phase_seconds, rank_communication_seconds;
-  // Under MPI, per rank: the peak resident set [bytes] as the time loop ends (before the deposit
-  // profile gathers the particles on rank 0). Empty on one rank.
-  std::vector<double> rank_peak_rss_bytes;
-  std::vector<double> rank_particles, rank_ghosts;  // under MPI, per rank as the run ends: owned, ghosts
-  std::vector<double> rank_bytes_sent;  // under MPI, per rank: Communicator::bytes_sent
-  std::size_t material_particles = 0, boundary_particles = 0;
-  int frames = 0;
-  int signal = 0;                    // the signal that interrupted the run (0: none)
-  std::filesystem::path checkpoint;  // the newest checkpoint written (or kept)
-  double checkpoint_time = -1;
-  double restarted_from = -1;        // simulated time of the checkpoint continued from (-1: fresh run)
-  TimeStepRecord time_step;          // which bound set the steps (run.json "time_step")
+  int signal = 0;  // the signal that interrupted the run (0: none)
 };
 
 // Runs the case; a simulation failure is reported in the result (status) after everything
