@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package gransph needs (as root), then configures and builds it.
 # Usage: scripts/setup.sh [BUILD_DIR]   (default: build)
+#   GRANSPH_TARGETS="gransph ...": build only these targets (default: everything, the tests
+#   included); scripts/run-default.sh builds gransph alone.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-"$here/build"}
@@ -36,4 +38,6 @@ if [ ! -f "$here/cases/terrain/jacksboro_dem.tif" ]; then
 fi
 
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release
-cmake --build "$build" -j "$(nproc)"
+targets=()
+for t in ${GRANSPH_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$build" -j "$(nproc)" "${targets[@]}"
