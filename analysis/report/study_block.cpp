@@ -87,9 +87,10 @@ void block_study(ReportContext& ctx, const std::string& group, const std::vector
     }
   }
   ctx.chart(c, group + "_displacement.png",
-        "Mean along-bed displacement of the block's particles (its centre of mass; from the VTU frames) "
-        "against a Coulomb block on a bed of friction angle δ (dashed): whatever the block does inside, "
-        "momentum balance gives its centre of mass that acceleration while its whole base slides.");
+            "Mean along-bed displacement of the block's particles (its centre of mass; from the VTU frames) "
+            "against a Coulomb block on a bed of friction angle δ (dashed): whatever the block does inside, "
+            "momentum balance gives its centre of mass that acceleration while its whole base slides.");
   ctx.figures(fig);
 }
+
 }  // namespace gransph::analysis

@@ -35,10 +35,10 @@ void stress_free_study(ReportContext& ctx, const std::string& group, const std::
   if (c.series.empty()) return;
   c.y_range = std::make_pair(0.0, 1.0);
   ctx.chart(c, group + "_stress_free.png",
-        "Among the particles faster than 2 × case.rest_speed, the fraction whose stress the tension cut-off has "
-        "removed (I₁ at the apex of the cone, κ/α_φ; diagnostics.csv). The tables average it over the flow: "
-        "from the first to the last output at which the kinetic energy is at least 1 % of its peak. Gaps: "
-        "nothing flows; late in a run, with a handful of particles flowing, the fraction jumps (one: 0 or 1).");
+            "Among the particles faster than 2 × case.rest_speed, the fraction whose stress the tension cut-off has "
+            "removed (I₁ at the apex of the cone, κ/α_φ; diagnostics.csv). The tables average it over the flow: "
+            "from the first to the last output at which the kinetic energy is at least 1 % of its peak. Gaps: "
+            "nothing flows; late in a run, with a handful of particles flowing, the fraction jumps (one: 0 or 1).");
 }
 
 void front_chart(ReportContext& ctx, const std::string& group, const std::vector<Run>& runs) {
@@ -62,8 +62,8 @@ void front_chart(ReportContext& ctx, const std::string& group, const std::vector
   front.legend_left = true;
   if (!front.series.empty())
     ctx.chart(front, group + "_front.png",
-          "The bulk front (diagnostics.csv: particles beyond a gap wider than the kernel support have left it); "
-          "dashed: the final front of a case's reference, where there is one.");
+              "The bulk front (diagnostics.csv: particles beyond a gap wider than the kernel support have left it); "
+              "dashed: the final front of a case's reference, where there is one.");
 }
 
 // Deposit profiles with the reference profiles of these cases; the references drawn.
@@ -162,12 +162,12 @@ void collapse_study(ReportContext& ctx, const std::string& group, std::vector<Ru
   if (bui) bui_failure_lines(ctx, runs, dep, fig);
   if (!dep.series.empty())
     ctx.chart(dep, group + "_deposit.png",
-          bui ? "Final surface (deposit_profile.csv) against the reference profiles (dashed); markers, in the "
-                "initial positions: the right edge of the region that moved less than 5 % of H by the final VTU "
-                "(the final dead zone) and the back edge of the band ε̄_p ≥ 0.05 (without the skin within 2h of the "
-                "front face) in the first frame in which it crosses the column from the bed to the top (the "
-                "failure plane at the onset), against the Rankine wedge."
-              : "deposit_profile.csv of each run; references dashed where any exist for this case.");
+              bui ? "Final surface (deposit_profile.csv) against the reference profiles (dashed); markers, in the "
+                    "initial positions: the right edge of the region that moved less than 5 % of H by the final VTU "
+                    "(the final dead zone) and the back edge of the band ε̄_p ≥ 0.05 (without the skin within 2h of the "
+                    "front face) in the first frame in which it crosses the column from the bed to the top (the "
+                    "failure plane at the onset), against the Rankine wedge."
+                  : "deposit_profile.csv of each run; references dashed where any exist for this case.");
 
   run_figures(ctx, runs, prefs, by.height, bui, fig);
   noise_figures(runs, fig);

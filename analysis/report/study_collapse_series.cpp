@@ -28,9 +28,9 @@ void inclination_series(ReportContext& ctx, const std::string& group, const std:
   rt.series = {s, m};
   rt.legend_left = true;
   ctx.chart(rt, group + "_runout_inclination.png",
-        fmt::format("Runout at the end of each run (t = {} s). No tabulated laboratory runouts for these "
-                    "inclinations were found to overlay (see the text).",
-                    num(runs[0].simulated, 3)));
+            fmt::format("Runout at the end of each run (t = {} s). No tabulated laboratory runouts for these "
+                        "inclinations were found to overlay (see the text).",
+                        num(runs[0].simulated, 3)));
   // Velocity profile through the flowing layer.
   const double xs = 1.25 * runs[0].width, ts = 0.3;
   Chart vp{fmt::format("Velocity profile at x = {} m along the bed, t ≈ {} s", num(xs, 3), num(ts, 2)),
@@ -52,8 +52,8 @@ void inclination_series(ReportContext& ctx, const std::string& group, const std:
   vp.legend_left = true;
   if (!vp.series.empty())
     ctx.chart(vp, group + "_velocity_profile.png",
-          "Particles within ±Δx of the station, from the VTU frame nearest the time; bed frame (x down the "
-          "slope, y normal to the bed).");
+              "Particles within ±Δx of the station, from the VTU frame nearest the time; bed frame (x down the "
+              "slope, y normal to the bed).");
 }
 
 // Front against η_max for the dp runs of a study that varies it (the diffusion studies), η_min held.
@@ -95,8 +95,8 @@ void eta_max_series(ReportContext& ctx, const std::string& group, const std::vec
                              {last(r.diag, "front_position"), last(r.diag, "front_position")}, Style::dashed, 3});
     ce.legend_left = true;
     ctx.chart(ce, group + "_front_eta_max.png",
-          "Front position at the end of each dp run against η_max (η_min held), with the run without the "
-          "diffusive term and the experimental value where one exists (dashed).");
+              "Front position at the end of each dp run against η_max (η_min held), with the run without the "
+              "diffusive term and the experimental value where one exists (dashed).");
   }
 }
 

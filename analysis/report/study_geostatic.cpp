@@ -38,7 +38,7 @@ void geostatic_study(ReportContext& ctx, const std::string& group, const Run& r)
       lh{fmt::format("K₀ ρ g depth, K₀ = {}", num(r.k0, 3)), {0, H}, {0, r.k0 * rg * H / 1e3}, Style::dashed, 1};
   c.series = {sv, lv, sh, lh};
   ctx.chart(c, group + "_stress_depth.png",
-        fmt::format("Column {} m × {} m at rest in a box, Δx = {} mm, read from the final VTU. Depth from the "
+            fmt::format("Column {} m × {} m at rest in a box, Δx = {} mm, read from the final VTU. Depth from the "
                     "particles' initial positions (as the verification test).",
                     num(r.width), num(H), num(1e3 * r.dx)));
   ctx.figures({{r.id, "max |σ_v/(ρ g d) − 1|, 0.2H ≤ d ≤ 0.8H", "-", ev, 0.0, std::nullopt, 0.05,
@@ -47,4 +47,5 @@ void geostatic_study(ReportContext& ctx, const std::string& group, const Run& r)
            {r.id, "max speed at the end", "m/s", last(r.diag, "max_speed"), 0.0, std::nullopt, 0.01,
             "at rest (elastic settlement only), as the test"}});
 }
+
 }  // namespace gransph::analysis

@@ -65,9 +65,10 @@ void shear_study(ReportContext& ctx, const std::string& group, const std::vector
   }
   if (c.series.empty()) return;
   ctx.chart(c, group + "_tau_gamma.png",
-        "Markers: gransph (shear.csv); dashed: the analytical elastic–perfectly plastic curve for the same "
-        "parameters (docs/method.md §5). The run with diffusion `dp` lies on the one without: in homogeneous shear "
-        "∇²u = 0.");
+            "Markers: gransph (shear.csv); dashed: the analytical elastic–perfectly plastic curve for the same "
+            "parameters (docs/method.md §5). The run with diffusion `dp` lies on the one without: in homogeneous shear "
+            "∇²u = 0.");
   ctx.figures(fig);
 }
+
 }  // namespace gransph::analysis

@@ -108,7 +108,12 @@ DrawData draw_data(const analysis::Frame& frame, const std::vector<std::string>&
 
 DrawData read_draw_data(const fs::path& file, const std::vector<std::string>& fields) {
   std::vector<analysis::ArrayRequest> arrays;
-  for (const auto& f : fields) arrays.push_back({f, field(f).components});
+  for (const auto& f : fields) {
+    int components = 1;  // an array not in the table (a scalar the caller knows of)
+    for (const Field& known : render::fields())
+      if (f == known.array) components = known.components;
+    arrays.push_back({f, components});
+  }
   return draw_data(analysis::read_frame(file, arrays), fields);
 }
 
