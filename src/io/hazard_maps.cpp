@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "reference/analytic.hpp"
+
 namespace gransph {
 
 namespace {
@@ -65,7 +67,7 @@ HazardMaps::Travel HazardMaps::sample(const Particles<3>& p, double time, double
     if (L > farthest) farthest = L, drop = crown_elevation_ - w.y();
   }
   t.horizontal = farthest;
-  if (farthest > 0) t.angle = std::atan2(drop, farthest) * 180.0 / M_PI;
+  if (farthest > 0) t.angle = std::atan2(drop, farthest) / reference::degree;
   travel_ = t;
   ++samples_;
   return t;
