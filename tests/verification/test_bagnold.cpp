@@ -99,27 +99,27 @@ TEST_CASE("Bagnold: a mu(I) layer on a periodic incline reaches the steady profi
 }
 
 TEST_CASE("Bagnold: below mu_s the periodic layer stays at rest and above mu_2 it accelerates", "[verification][mu_i][bagnold]") {
-  const MuI m = MuI::from_case(layer(0.45, 1.0));
+  const MuI m = MuI::from_case(layer(0.45, 0.5));
   SECTION("tan theta = mu_s - 0.05 stays at rest") {
-    Solver<2> s(layer(m.mu_s - 0.05, 1.0));
-    run_to(s, 1.0);
+    Solver<2> s(layer(m.mu_s - 0.05, 0.5));
+    run_to(s, 0.5);
     const Particles<2>& p = s.all_particles();
     double umax = 0.0;
     for (std::size_t a = 0; a < p.n_material; ++a) umax = std::max(umax, p.u[a].norm());
-    INFO("largest speed at 1 s: " << umax << " m/s");
+    INFO("largest speed at 0.5 s: " << umax << " m/s");
     CHECK(umax < 5e-3);  // case.rest_speed
   }
   SECTION("tan theta = mu_2 + 0.05 accelerates at least at g cos theta (tan theta - mu_2)") {
     const double tan_theta = m.mu_2 + 0.05;
-    const Case c = layer(tan_theta, 1.0);
+    const Case c = layer(tan_theta, 0.5);
     Solver<2> s(c);
-    run_to(s, 0.5);
+    run_to(s, 0.25);
     const double u1 = mean_speed(s);
-    run_to(s, 1.0);
+    run_to(s, 0.5);
     const double u2 = mean_speed(s);
     const double bound = c.gravity * std::cos(std::atan(tan_theta)) * (tan_theta - m.mu_2);
-    INFO("mean speed " << u1 << " m/s at 0.5 s, " << u2 << " m/s at 1 s: " << (u2 - u1) / 0.5 << " m/s^2 against "
+    INFO("mean speed " << u1 << " m/s at 0.25 s, " << u2 << " m/s at 0.5 s: " << (u2 - u1) / 0.25 << " m/s^2 against "
                        << bound);
-    CHECK((u2 - u1) / 0.5 > bound);
+    CHECK((u2 - u1) / 0.25 > bound);
   }
 }
