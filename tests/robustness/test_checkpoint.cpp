@@ -235,31 +235,9 @@ TEST_CASE("an interrupted run, restarted, equals the uninterrupted run frame by 
   }
 }
 
-TEST_CASE("a restarted simple-shear run (moving frame particles, shear.csv) equals the uninterrupted one",
-          "[robustness][restart]") {
-  const Case c = load_case(source_dir + "/cases/simple_shear.toml",
-                           {{"case.end_time", "0.001"}, {"case.checkpoint_interval", "0.0003"}});
-  TempDir tmp;
-  const RunResult full = run_case(c, options(tmp.path / "full"));
-  RunOptions o = options(tmp.path / "cut");
-  o.interrupt_after_steps = full.steps * 2 / 3;
-  REQUIRE(run_case(c, o).status == "interrupted");
-  o.interrupt_after_steps = 0;
-  o.restart = true;
-  CHECK(run_case(c, o).status == "completed");
-  for (const char* f : {"shear.csv", "diagnostics.csv", "simple_shear.pvd", "frames/simple_shear_000005.vtu"}) {
-    INFO(f);
-    CHECK(slurp(tmp.path / "full" / f) == slurp(tmp.path / "cut" / f));
-  }
-}
-
-TEST_CASE("a restarted run on a periodic bed (images, wrapped particles) equals the uninterrupted one",
-          "[robustness][restart][periodic]") {
-  // 0.1 s of the steady-flow layer: about 2 000 steps, particles crossing the period's ends.
-  const Case c = load_case(source_dir + "/cases/steady_flow_incline_mu_i.toml",
-                           {{"case.end_time", "0.1"}, {"case.output_interval", "0.02"},
-                            {"case.checkpoint_interval", "0.03"}, {"numerics.reorder_interval", "50"}});
-  TempDir tmp;
+namespace {
+// Case c run whole into tmp/full, and interrupted at 2/3 of its steps then restarted into tmp/cut.
+void run_cut_and_restarted(const Case& c, const TempDir& tmp) {
   const RunResult full = run_case(c, options(tmp.path / "full"));
   REQUIRE(full.status == "completed");
   RunOptions o = options(tmp.path / "cut");
@@ -268,6 +246,29 @@ TEST_CASE("a restarted run on a periodic bed (images, wrapped particles) equals 
   o.interrupt_after_steps = 0;
   o.restart = true;
   CHECK(run_case(c, o).status == "completed");
+}
+}  // namespace
+
+TEST_CASE("a restarted simple-shear run (moving frame particles, shear.csv) equals the uninterrupted one",
+          "[robustness][restart]") {
+  const Case c = load_case(source_dir + "/cases/simple_shear.toml",
+                           {{"case.end_time", "0.001"}, {"case.checkpoint_interval", "0.0003"}});
+  TempDir tmp;
+  run_cut_and_restarted(c, tmp);
+  for (const char* f : {"shear.csv", "diagnostics.csv", "simple_shear.pvd", "frames/simple_shear_000005.vtu"}) {
+    INFO(f);
+    CHECK(slurp(tmp.path / "full" / f) == slurp(tmp.path / "cut" / f));
+  }
+}
+
+TEST_CASE("a restarted run on a periodic bed (images, wrapped particles) equals the uninterrupted one",
+          "[robustness][restart][periodic]") {
+  // 0.1 s of the steady-flow layer: about 1 400 steps, particles crossing the period's ends.
+  const Case c = load_case(source_dir + "/cases/steady_flow_incline_mu_i.toml",
+                           {{"case.end_time", "0.1"}, {"case.output_interval", "0.02"},
+                            {"case.checkpoint_interval", "0.03"}, {"numerics.reorder_interval", "50"}});
+  TempDir tmp;
+  run_cut_and_restarted(c, tmp);
   require_same_output(tmp.path / "full", tmp.path / "cut");
 }
 
