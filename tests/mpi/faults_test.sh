@@ -94,10 +94,14 @@ kept_named() {
   grep -q "<DataSet timestep=.*file=\"$frame\"" "$dir/small_collapse.pvd" || fail "$name: the pvd does not list $frame"
   echo "ok: $name: one message: $line"
 }
-# continues NAME: the run continues from the checkpoint named, on 2 ranks, to 0.01 s after it.
+# continues NAME: the run continues from the checkpoint named, on 2 ranks, to 0.01 s after it — after
+# the newest checkpoint, which run.json records: a run stopped by a signal may write one more after
+# the message (then a restart to 0.01 s after the named one would start past its end).
 continues() {
-  local name=$1 end
-  end=$(awk -v t="$t_ck" 'BEGIN { printf "%.4f", t + 0.01 }')
+  local name=$1 end t_last
+  t_last=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1])).get("checkpoint", {}).get("time", 0))' \
+    "$tmp/$name/run.json")
+  end=$(awk -v t="$t_ck" -v u="$t_last" 'BEGIN { printf "%.4f", (u > t ? u : t) + 0.01 }')
   timeout "$limit" "$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gransph" run "$case_file" --restart "$tmp/$name" \
     --threads 1 "${long[@]}" --set case.end_time="$end" > /dev/null 2> "$tmp/err" || fail "$name: its checkpoint does not continue"
   grep -q '"status": "completed"' "$tmp/$name/run.json" || fail "$name: the continued run did not complete"
