@@ -45,15 +45,17 @@ bool Particles<Dim>::consistent() const {
 }
 
 namespace {
-// Permute v through a scratch buffer of doubles (every field is an array of doubles or of 8-byte
-// integers; operator new aligns the buffer for Eigen's fixed-size vectors).
+// v becomes v[order[0]], …, v[order[n−1]] (order may repeat an index; n may differ from v's size),
+// through a scratch buffer of doubles (every field is an array of doubles or of 8-byte integers;
+// operator new aligns the buffer for Eigen's fixed-size vectors).
 template <class T>
-void permute(std::vector<T>& v, const std::uint32_t* order, std::size_t n, std::vector<double>& scratch) {
+void gather_into(std::vector<T>& v, const std::uint32_t* order, std::size_t n, std::vector<double>& scratch) {
   static_assert(sizeof(T) % sizeof(double) == 0 && alignof(T) <= 16);
   const std::size_t words = n * (sizeof(T) / sizeof(double));
   if (scratch.size() < words) scratch.resize(words);
   T* tmp = reinterpret_cast<T*>(scratch.data());
   for (std::size_t k = 0; k < n; ++k) tmp[k] = v[order[k]];
+  v.resize(n);
   std::copy(tmp, tmp + n, v.begin());
 }
 }  // namespace
@@ -65,7 +67,16 @@ void Particles<Dim>::reorder(const std::vector<std::uint32_t>& order, std::vecto
     if ((k < n_material) != (order[k] < n_material))
       throw Error("internal: reorder would mix material and boundary particles");
   // The permutation maps the material range onto itself: its first n_material entries.
-  for_each_field(*this, [&](auto& v, const Field& f) { permute(v, order.data(), count(f.range), scratch); });
+  gather(order, n_material, scratch);
+}
+
+template <int Dim>
+void Particles<Dim>::gather(const std::vector<std::uint32_t>& order, std::size_t new_n_material,
+                            std::vector<double>& scratch) {
+  for_each_field(*this, [&](auto& v, const Field& f) {
+    gather_into(v, order.data(), f.range == FieldRange::all ? order.size() : new_n_material, scratch);
+  });
+  n_material = new_n_material;
 }
 
 template struct Particles<2>;

@@ -79,6 +79,9 @@ struct Particles {
   // range onto itself (and so the boundary range onto itself). For cache locality. `scratch` is
   // kept by the caller, so there is no allocation once it is large enough.
   void reorder(const std::vector<std::uint32_t>& order, std::vector<double>& scratch);
+  // New particle k is old particle order[k] (an index may repeat: copies), the first new_n_material of
+  // them material (their order entries material too); the arrays take order's length.
+  void gather(const std::vector<std::uint32_t>& order, std::size_t new_n_material, std::vector<double>& scratch);
 };
 
 extern template struct Particles<2>;

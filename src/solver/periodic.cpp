@@ -1,33 +1,9 @@
 #include "solver/periodic.hpp"
 
-#include <cmath>
 #include <cstring>
 #include <type_traits>
 
 namespace gransph {
-
-namespace {
-// v's first n entries become v[order[0]], …, v[order[n−1]] (order may repeat an index and n may
-// exceed v's size), through a scratch buffer of doubles (every field is an array of 8-byte words).
-template <class T>
-void gather_field(std::vector<T>& v, const std::uint32_t* order, std::size_t n, std::vector<double>& scratch) {
-  static_assert(sizeof(T) % sizeof(double) == 0 && alignof(T) <= 16);
-  const std::size_t words = n * (sizeof(T) / sizeof(double));
-  if (scratch.size() < words) scratch.resize(words);
-  T* tmp = reinterpret_cast<T*>(scratch.data());
-  for (std::size_t k = 0; k < n; ++k) tmp[k] = v[order[k]];
-  v.resize(n);
-  std::copy(tmp, tmp + n, v.begin());
-}
-}  // namespace
-
-template <int Dim>
-void PeriodicImages<Dim>::gather(Particles<Dim>& p, std::size_t n_material) const {
-  Particles<Dim>::for_each_field(p, [&](auto& v, const Field& f) {
-    gather_field(v, order_.data(), f.range == FieldRange::all ? order_.size() : n_material, scratch_);
-  });
-  p.n_material = n_material;
-}
 
 template <int Dim>
 void PeriodicImages<Dim>::detach(Particles<Dim>& p) {
@@ -35,7 +11,7 @@ void PeriodicImages<Dim>::detach(Particles<Dim>& p) {
   order_.clear();
   for (std::size_t a = 0; a < real_material_; ++a) order_.push_back(static_cast<std::uint32_t>(a));
   for (std::size_t d = 0; d < real_boundary_; ++d) order_.push_back(static_cast<std::uint32_t>(p.n_material + d));
-  gather(p, real_material_);
+  p.gather(order_, real_material_, scratch_);
   material_images_ = 0;
   material_source_.clear(), boundary_source_.clear(), material_shift_.clear(), boundary_shift_.clear();
   image_.assign(p.size(), 0);
@@ -73,7 +49,7 @@ void PeriodicImages<Dim>::attach(Particles<Dim>& p) {
   order_.insert(order_.end(), material_source_.begin(), material_source_.end());
   for (std::size_t d = 0; d < real_boundary_; ++d) order_.push_back(static_cast<std::uint32_t>(real_material_ + d));
   order_.insert(order_.end(), boundary_source_.begin(), boundary_source_.end());
-  gather(p, real_material_ + material_images_);
+  p.gather(order_, real_material_ + material_images_, scratch_);
   // The boundary sources in the new indexing (the material images now precede the boundary).
   for (std::uint32_t& s : boundary_source_) s += static_cast<std::uint32_t>(material_images_);
   image_.assign(p.size(), 0);

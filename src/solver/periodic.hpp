@@ -44,16 +44,13 @@ class PeriodicImages {
   double length() const { return length_; }
 
  private:
-  // p's arrays gathered: new particle k is old order[k]; the first n_material of them are material.
-  void gather(Particles<Dim>& p, std::size_t n_material) const;
-
   double length_, halo_;
   std::size_t real_material_ = 0, material_images_ = 0, real_boundary_ = 0;
   std::vector<std::uint32_t> material_source_, boundary_source_;  // per image, its source (current index)
   std::vector<double> material_shift_, boundary_shift_;           // per image, +L or −L along x
   std::vector<std::uint8_t> image_;
-  mutable std::vector<std::uint32_t> order_;
-  mutable std::vector<double> scratch_;
+  std::vector<std::uint32_t> order_;
+  std::vector<double> scratch_;  // (of Particles::gather)
 };
 
 extern template class PeriodicImages<2>;
