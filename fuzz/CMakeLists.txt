@@ -17,7 +17,7 @@ set(src ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 find_package(GDAL REQUIRED)
 add_executable(fuzz_case fuzz_case.cpp ${src}/case/loader.cpp ${src}/case/schema.cpp ${src}/case/checks.cpp ${src}/case/terrain.cpp ${src}/material/material.cpp
                          ${src}/material/drucker_prager.cpp ${src}/material/mu_i.cpp ${src}/material/diffusion.cpp
-                         ${src}/sph/kernel.cpp ${src}/bed/raster.cpp ${src}/bed/surface.cpp ${src}/io/atomic_file.cpp)
+                         ${src}/sph/kernel.cpp ${src}/bed/profile.cpp ${src}/bed/raster.cpp ${src}/bed/surface.cpp ${src}/io/atomic_file.cpp)
 target_include_directories(fuzz_case PRIVATE ${src} ${TOMLPP_INCLUDE_DIR})
 target_compile_definitions(fuzz_case PRIVATE TOML_HEADER_ONLY=1)
 # Known toml++ 3.3.0 (Debian 12) bugs, excluded so the fuzzer can look for ours:

@@ -7,8 +7,8 @@
 //
 // Three implementations: the straight bed and the polyline through terrain points (Profile,
 // bed/profile.hpp: in-plane, extruded across in 3D), and a surface from a DEM (Surface,
-// bed/surface.hpp: 3D). Chosen once, when the case's bed is built (case/geometry.hpp: bed_of);
-// per particle the queries dispatch on which one it holds (never per neighbour pair).
+// bed/surface.hpp: 3D). Built once, by the case loader (Case::bed), and shared by the solver and
+// the output; per particle the queries dispatch on which one it holds (never per neighbour pair).
 //
 // The solver computes in the bed's frame: for a profile that of its first segment (x along it, y
 // normal to it, z across), for a surface that of its mean plane (x down its fall line); gravity
@@ -65,7 +65,7 @@ class Bed {
   Vec<Dim> gravity(double g) const;
   // Its extent along: a profile's arc length; a surface's grid along x.
   double length() const {
-    if (const Surface* s = surface()) return (s->nx() - 1) * s->spacing();
+    if (const Surface* s = surface()) return s->length();
     return prof().length();
   }
 
@@ -86,6 +86,7 @@ class Bed {
   std::size_t segment_index(double s) const { return prof().segment_index(s); }
   double segment_start(std::size_t k) const { return prof().segment_start(k); }
   double segment_length(std::size_t k) const { return prof().segment_length(k); }
+  double segment_inclination(std::size_t k) const { return prof().segment_inclination(k); }
   const P& origin() const { return prof().origin(); }
 
  private:

@@ -30,7 +30,7 @@ Profile Profile::straight(double inclination_deg, double length) {
   Profile b({P(0.0, 0.0), P(1.0, 0.0)});
   b.theta_deg_ = inclination_deg;
   b.to_world_ = rotation(inclination_deg);
-  b.segments_ = {Segment{P(0.0, 0.0), P(1.0, 0.0), 0.0, length}};
+  b.segments_ = {Segment{P(0.0, 0.0), P(1.0, 0.0), 0.0, length, inclination_deg}};
   b.origin_ = P::Zero();
   return b;
 }
@@ -48,7 +48,8 @@ Profile::Profile(const std::vector<P>& world) {
   for (std::size_t k = 0; k + 1 < world.size(); ++k) {
     const P a = to_frame * (world[k] - world[0]), b = to_frame * (world[k + 1] - world[0]);
     const double len = (b - a).norm();
-    segments_.push_back({a, (b - a) / len, s, len});
+    const P d = world[k + 1] - world[k];
+    segments_.push_back({a, (b - a) / len, s, len, std::atan2(-d.y(), d.x()) / deg});
     s += len;
   }
 }

@@ -58,11 +58,14 @@ class Profile {
   // Arc length at the start of segment k, and its length.
   double segment_start(std::size_t k) const { return segments_[k].s; }
   double segment_length(std::size_t k) const { return segments_[k].length; }
+  // Segment k's fall in the world [deg] (positive down towards +x), from its two world points.
+  double segment_inclination(std::size_t k) const { return segments_[k].inclination_deg; }
 
  private:
   struct Segment {
     P start, t;       // first point and unit tangent, computational frame
     double s, length;  // arc length at the start, and the segment's length
+    double inclination_deg;  // its fall in the world
   };
   const Segment& segment_at(double s) const;
   std::vector<Segment> segments_;

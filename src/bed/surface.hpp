@@ -59,6 +59,9 @@ class Surface {
   double spacing() const { return h_; }
   int nx() const { return nx_; }
   int nz() const { return nz_; }
+  // The grid's extent down the fall line (x) and across (z) [m].
+  double length() const { return (nx_ - 1) * h_; }
+  double width() const { return (nz_ - 1) * h_; }
   double x0() const { return x0_; }
   double z0() const { return z0_; }
   double node_y(int i, int k) const { return y_[index(i, k)]; }

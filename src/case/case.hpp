@@ -14,6 +14,7 @@
 
 namespace gransph {
 
+class Bed;
 class Surface;
 struct Raster;
 
@@ -79,6 +80,10 @@ struct Case {
   std::shared_ptr<const Raster> release_top;
   double release_thickness = 0;
   double release_volume = 0;  // from the rasters: the polygon's area × the mean vertical thickness over its cells [m³]
+  // The bed, built once by the loader from the keys above (bed/bed.hpp): the straight bed, the
+  // profile, or the DEM's surface. What it implies (a profile's inclination and length, a DEM's
+  // extent) is asked of it: the keys keep what the file said (see implied_by_bed).
+  std::shared_ptr<const Bed> bed;
   bool has_release() const { return !release_polygon.empty(); }
 
   // [numerics]
@@ -122,6 +127,13 @@ std::pair<std::string, std::string> parse_override(const std::string& arg);
 Case load_case(const std::string& path, const Overrides& overrides = {});
 Case load_case_from_string(const std::string& text, const std::string& source_name,
                            const Overrides& overrides = {});
+
+// The [bed] keys a profile or a DEM sets, with the values its Bed gives them (none for a straight
+// bed): the resolved case shows them, and a file may give them only with those values.
+std::vector<std::pair<const char*, double>> implied_by_bed(const Case& c);
+
+// The case's Bed, to share; throws std::logic_error for a Case that did not come from the loader.
+const std::shared_ptr<const Bed>& bed_of(const Case& c);
 
 // The resolved case as TOML text (what `gransph check` prints).
 std::string to_toml(const Case& c);

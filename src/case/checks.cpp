@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "bed/bed.hpp"
+#include "bed/surface.hpp"
 #include "material/material.hpp"
 #include "reference/analytic.hpp"
 
@@ -56,9 +58,11 @@ void check_spacing(const Case& c, const Context& x) {
   } else if (dx > min_extent / 4.0)
     x.fail("numerics", "particle_spacing", fmt::format("{} m leaves fewer than 4 particles across the column "
                                                      "({} m); allowed: value <= {} m", dx, min_extent, min_extent / 4.0));
-  double cells = (c.length + c.runout_length + 2 * c.wall_height) * c.wall_height / (dx * dx);
-  if (c.dimension == 3) cells *= (c.bed_width + 6 * dx) / dx;
-  if (release) cells = c.length * c.bed_width / (dx * dx) * std::ceil(2.0 * c.smoothing_ratio);  // the dummies
+  // The bed's extent along (its run-out zone included) and across.
+  const double along = c.bed->length(), across = c.surface ? c.surface->width() : c.bed_width;
+  double cells = (along + 2 * c.wall_height) * c.wall_height / (dx * dx);
+  if (c.dimension == 3) cells *= (across + 6 * dx) / dx;
+  if (release) cells = along * across / (dx * dx) * std::ceil(2.0 * c.smoothing_ratio);  // the dummies
   if (cells > 5e7)
     x.fail("numerics", "particle_spacing", fmt::format("{} m would need about {:.2g} particles; allowed: at most 5e7", dx, cells));
   auto near_integer = [](double v) { return std::abs(v - std::round(v)) < 1e-6 * std::max(1.0, v); };
@@ -75,10 +79,13 @@ void check_spacing(const Case& c, const Context& x) {
 // A collapse's column on its bed.
 void check_collapse(const Case& c, const Context& x) {
   if (c.setup != "collapse" || c.has_release()) return;
-  if (c.length < c.position + c.width)
+  // Where the column may stand: up to bed.length on a straight bed (its run-out zone after it), a
+  // profile's whole arc length.
+  const double end = c.profile.empty() ? c.length : c.bed->length();
+  if (end < c.position + c.width)
     x.fail(c.profile.empty() ? "bed" : "column", c.profile.empty() ? "length" : "position",
          fmt::format("the column's base [{}, {}] m along the bed runs past the bed's end ({} m); allowed: "
-                     "column.position + column.width <= {} m", c.position, c.position + c.width, c.length, c.length));
+                     "column.position + column.width <= {} m", c.position, c.position + c.width, end, end));
   if (c.position > 0.0 && c.shape == "cylinder")
     x.fail("column", "position", "is for a box column (a cylinder stands in the middle of the bed); allowed: 0");
   if (!c.profile.empty()) check_profile(c, x);
@@ -177,31 +184,29 @@ void check_material(const Case& c, const Context& x) {
 }  // namespace
 
 
-// A profile the dummy layers can follow at this spacing, with the column on one straight segment.
+// A profile the dummy layers can follow at this spacing, with the column on one straight segment:
+// its segments and kinks as the case's Bed has them.
 void check_profile(const Case& c, const Context& x) {
   const char* key = c.profile_file.empty() ? "profile" : "profile_file";
+  const Bed& bed = *c.bed;
   const double support = 2.0 * c.smoothing_length();
-  double s = 0.0;
-  for (std::size_t k = 1; k < c.profile.size(); ++k) {
-    const double dx = c.profile[k][0] - c.profile[k - 1][0], dy = c.profile[k][1] - c.profile[k - 1][1];
-    const double len = std::hypot(dx, dy);
+  for (std::size_t k = 0; k < bed.segments(); ++k) {
+    const double s = bed.segment_start(k), len = bed.segment_length(k);
     if (len < support)
       x.fail("bed", key, fmt::format("segment {} (points {}–{}) is {:.4g} m long, shorter than the kernel support 2h = "
-                                   "{:.4g} m; allowed: segments at least 2h long at this spacing", k, k, k + 1, len,
-                                   support));
-    if (k + 1 < c.profile.size()) {
-      const double ex = c.profile[k + 1][0] - c.profile[k][0], ey = c.profile[k + 1][1] - c.profile[k][1];
-      const double turn = reference::degrees(std::abs(std::atan2(dx * ey - dy * ex, dx * ex + dy * ey)));
+                                   "{:.4g} m; allowed: segments at least 2h long at this spacing", k + 1, k + 1, k + 2,
+                                   len, support));
+    if (k + 1 < bed.segments()) {
+      const double turn = std::abs(bed.segment_inclination(k + 1) - bed.segment_inclination(k));
       if (turn > 45.0)
         x.fail("bed", key, fmt::format("the kink at point {} turns by {:.3g} deg; allowed: at most 45 deg (the dummy "
-                                     "layers follow the bed)", k + 1, turn));
+                                     "layers follow the bed)", k + 2, turn));
     }
     const double a = c.position, b = c.position + c.width;
     if (a < s + len && b > s && (a < s - 1e-9 || b > s + len + 1e-9))
       x.fail("column", "position", fmt::format("the column's base [{:.4g}, {:.4g}] m along the bed crosses the kink at "
                                              "{:.4g} m; allowed: a base on one straight segment of bed.{}", a, b,
                                              a < s ? s : s + len, key));
-    s += len;
   }
 }
 

@@ -18,22 +18,6 @@ struct Domain {
   int boundary_layers;      // dummy layers, enough to fill the kernel support
 };
 
-// The case's bed: a straight one of bed.length at bed.inclination (and a level run-out zone of
-// bed.runout_length after it), the polyline through bed.profile, or the DEM of bed.surface_file
-// (resampled once, by the loader).
-inline Bed bed_of(const Case& c) {
-  if (c.surface) return Bed(c.surface);
-  std::vector<Bed::P> world;
-  if (!c.profile.empty()) {
-    for (const auto& q : c.profile) world.emplace_back(q[0], q[1]);
-    return Bed(world);
-  }
-  if (!(c.runout_length > 0.0)) return Bed::straight(c.inclination, c.length);
-  const double th = c.inclination * reference::degree;
-  const Bed::P foot(c.length * std::cos(th), -c.length * std::sin(th));
-  return Bed({Bed::P(0.0, 0.0), foot, foot + Bed::P(c.runout_length, 0.0)});
-}
-
 // Collapse: a column [0, width] × [0, height] (× [z₀, z₀ + depth] in 3D, in the middle of the
 // bed's width; or a cylinder of column.radius in the middle of the bed, without walls) at rest
 // with the K₀ geostatic stress (docs/method.md §4), a bed of dummy layers under [−layers·Δx, length]

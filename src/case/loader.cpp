@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include "bed/bed.hpp"
+#include "bed/surface.hpp"
 #include "case/checks.hpp"
 #include "case/schema.hpp"
 #include "case/terrain.hpp"
@@ -119,9 +121,11 @@ class Loader {
     const Context x{source_, [this](const std::string& sec, const std::string& key, const std::string& what) {
                       fail(sec, key, what);
                     }};
-    resolve_profile(c, raw);  // before the computed defaults: bed.length and eta_max follow from it
+    resolve_profile(c, raw);  // before the computed defaults: eta_max follows from the profile's Bed
     resolve_terrain(c, raw, std::filesystem::path(source_).parent_path(), x.fail);
+    check_implied(c, raw);
     for (const Spec* spec : computed) std::get<Computed>(spec->def).compute(c, *spec, x);
+    if (!c.bed) c.bed = std::make_shared<const Bed>(straight_bed(c));  // after bed.length's default
     parse_choices(c);
     check_consistency(c, x);
     fill_resolved(c);
@@ -159,8 +163,8 @@ class Loader {
                        "bed", "profile_file");
   }
 
-  // A terrain profile sets the bed's inclination (of its first segment) and length (its arc
-  // length); both keys are the profile's then, and may not be given too.
+  // A terrain profile: its points read and checked as points, then the case's Bed through them
+  // (its inclination and length are the Bed's: implied_by_bed).
   void resolve_profile(Case& c, const toml::table& raw) const {
     const bool inline_profile = raw["bed"]["profile"].node() != nullptr;
     if (inline_profile && !c.profile_file.empty())
@@ -172,26 +176,36 @@ class Loader {
     if (c.dimension != 2) fail("bed", key, "is for 2D only (3D terrain is not built yet); allowed: case.dimension = 2");
     if (c.profile.size() < 2)
       fail("bed", key, fmt::format("has {} point{}; allowed: at least 2", c.profile.size(), c.profile.size() == 1 ? "" : "s"));
-    double length = 0.0;
-    for (std::size_t k = 1; k < c.profile.size(); ++k) {
-      const double dx = c.profile[k][0] - c.profile[k - 1][0], dy = c.profile[k][1] - c.profile[k - 1][1];
-      if (!(dx > 0.0))
+    std::vector<Bed::P> world;
+    for (std::size_t k = 0; k < c.profile.size(); ++k) {
+      if (k > 0 && !(c.profile[k][0] > c.profile[k - 1][0]))
         fail("bed", key, fmt::format("point {} (x = {} m) does not lie beyond point {} (x = {} m); allowed: x increasing",
                                      k + 1, c.profile[k][0], k, c.profile[k - 1][0]));
-      length += std::hypot(dx, dy);
+      world.emplace_back(c.profile[k][0], c.profile[k][1]);
     }
-    const double dx0 = c.profile[1][0] - c.profile[0][0], dy0 = c.profile[1][1] - c.profile[0][1];
-    const double inclination = std::atan2(-dy0, dx0) / reference::degree;
-    // Given too (a resolved case read back), they must be the profile's.
-    const std::pair<const char*, double> implied[] = {{"inclination", inclination}, {"length", length}};
-    for (const auto& [k, v] : implied)
-      if (const toml::node* n = raw["bed"][k].node(); n && !(std::abs(n->value_or(0.0) - v) <= 1e-9 * std::max(1.0, v)))
-        fail("bed", k, fmt::format("is set by bed.{} ({:.10g}); allowed: leave it out with a profile", key, v));
-    c.inclination = inclination;
-    c.length = length;
-    if (c.inclination < 0.0 || c.inclination > 80.0)
+    c.bed = std::make_shared<const Bed>(world);
+    const double inclination = c.bed->frame_inclination();
+    if (inclination < 0.0 || inclination > 80.0)
       fail("bed", key, fmt::format("its first segment rises at {:.3g} deg; allowed: a first segment level or falling "
-                                   "(0 to 80 deg down towards +x)", -c.inclination));
+                                   "(0 to 80 deg down towards +x)", -inclination));
+  }
+
+  // A straight bed of bed.length at bed.inclination, and a level run-out zone of
+  // bed.runout_length after it (a flume: a polyline of three points).
+  static Bed straight_bed(const Case& c) {
+    if (!(c.runout_length > 0.0)) return Bed::straight(c.inclination, c.length);
+    const double th = c.inclination * reference::degree;
+    const Bed::P foot(c.length * std::cos(th), -c.length * std::sin(th));
+    return Bed({Bed::P(0.0, 0.0), foot, foot + Bed::P(c.runout_length, 0.0)});
+  }
+
+  // What a profile or a DEM sets may be given too (a resolved case read back), with its value only.
+  void check_implied(const Case& c, const toml::table& raw) const {
+    const std::string by = !c.surface_file.empty() ? "surface_file" : c.profile_file.empty() ? "profile" : "profile_file";
+    for (const auto& [k, v] : implied_by_bed(c))
+      if (const toml::node* n = raw["bed"][k].node(); n && !(std::abs(n->value_or(0.0) - v) <= 1e-9 * std::max(1.0, v)))
+        fail("bed", k, fmt::format("is set by bed.{} ({:.10g}); allowed: leave it out with {}", by, v,
+                                   c.surface ? "a DEM" : "a profile"));
   }
 
   void check_unknown(const toml::table& raw) const {
@@ -299,6 +313,7 @@ class Loader {
           },
           s.field);
     }
+    for (const auto& [k, v] : implied_by_bed(c)) c.resolved["bed"].as_table()->insert_or_assign(k, v);
   }
 
   std::string source_;
@@ -349,6 +364,18 @@ static void check_key_depth(const std::string& text, const std::string& source_n
                                                    line, max_depth, max_depth));
     }
   }
+}
+
+std::vector<std::pair<const char*, double>> implied_by_bed(const Case& c) {
+  if (!c.bed || (c.profile.empty() && !c.surface)) return {};
+  std::vector<std::pair<const char*, double>> out = {{"inclination", c.bed->frame_inclination()}, {"length", c.bed->length()}};
+  if (c.surface) out.emplace_back("width", c.surface->width());
+  return out;
+}
+
+const std::shared_ptr<const Bed>& bed_of(const Case& c) {
+  if (!c.bed) throw std::logic_error("a case without its Bed: load it through load_case");
+  return c.bed;
 }
 
 Case load_case_from_string(const std::string& text, const std::string& source_name, const Overrides& overrides) {

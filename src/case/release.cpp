@@ -66,7 +66,7 @@ Particles<Dim> build_release(const Case& c, const Surface& s, Domain& domain, Pa
     const double dx = c.particle_spacing;
     const int layers = static_cast<int>(std::ceil(2.0 * c.smoothing_ratio - 1e-9));
     const double m0 = c.density * dx * dx * dx;
-    const double th = reference::radians(c.inclination);
+    const double th = reference::radians(s.inclination());
     const V3 g(c.gravity * std::sin(th), -c.gravity * std::cos(th), 0.0);
     const double x_end = s.x0() + (s.nx() - 1) * s.spacing(), z_end = s.z0() + (s.nz() - 1) * s.spacing();
     const long i0 = std::lround(std::ceil(s.x0() / dx - 0.5)), i1 = std::lround(std::floor(x_end / dx - 0.5));

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "bed/bed.hpp"
 #include "material/material.hpp"
 #include "reference/analytic.hpp"
 #include "reference/slip.hpp"
@@ -124,7 +125,7 @@ const std::vector<Spec>& table() {
        "bed.profile from a CSV file of x,y rows [m] (a header line allowed), relative to the case file"},
       {"bed", "length", &Case::length, Computed{"required when setup = collapse, unless bed.profile",
        [](Case& c, const Spec& s, const Context& x) {
-         if (!c.profile.empty() || c.surface) return;  // the profile's arc length, a DEM's extent (the loader)
+         if (!c.profile.empty() || c.surface) return;  // the profile's arc length, a DEM's extent (implied_by_bed)
          if (c.setup == "collapse") x.fail(s.section, s.key, "missing; required when setup = \"collapse\", " + allowed_text(s));
          c.length = c.width;
        }}, "m", 0.0, 1e4, true,
@@ -151,7 +152,7 @@ const std::vector<Spec>& table() {
        "the layer starts in the infinite slope's equilibrium, σ_tn = ρ g sin θ · depth"},
       {"bed", "width", &Case::bed_width, Computed{"column.depth (box), bed.length (cylinder)",
        [](Case& c, const Spec&, const Context&) {
-         if (c.surface) return;  // the DEM's extent across (the loader, case/terrain.cpp)
+         if (c.surface) return;  // the DEM's extent across (implied_by_bed)
          c.bed_width = c.dimension == 3 ? (c.shape == "cylinder" ? c.length : c.depth) : 0.0;
        }}, "m", 0.0, 1e4, false,
        false, {}, "3D: the bed's extent across (z from 0); the box column lies in its middle"},
@@ -359,14 +360,9 @@ void missing(const Spec& s, const Context& x) {
 }
 
 double inclination_under_column(const Case& c) {
-  const double mid = c.position + 0.5 * c.width;
-  double s = 0.0;
-  for (std::size_t k = 1; k < c.profile.size(); ++k) {
-    const double dx = c.profile[k][0] - c.profile[k - 1][0], dy = c.profile[k][1] - c.profile[k - 1][1];
-    s += std::hypot(dx, dy);
-    if (mid <= s || k + 1 == c.profile.size()) return std::atan2(-dy, dx) / reference::degree;
-  }
-  return c.inclination;
+  if (c.profile.empty() && !c.surface) return c.inclination;  // a straight bed (its Bed comes after the defaults)
+  if (c.surface) return c.bed->frame_inclination();
+  return c.bed->segment_inclination(c.bed->segment_index(c.position + 0.5 * c.width));
 }
 
 // A key or value as it may be echoed in a message: control bytes escaped, at most 60 characters.

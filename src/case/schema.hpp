@@ -65,8 +65,8 @@ std::string printable(const std::string& text);
 // Fails "missing; required, <allowed> — <doc>" for a key that is required in this case.
 [[noreturn]] void missing(const Spec& s, const Context& x);
 
-// The bed's inclination under the middle of the column [deg]: bed.inclination, or on a profile
-// that of the segment the column stands on.
+// The bed's inclination under the middle of the column [deg]: bed.inclination, on a profile that
+// of the segment the column stands on, on a DEM its mean plane's (both asked of the case's Bed).
 double inclination_under_column(const Case& c);
 
 }  // namespace gransph::schema

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "bed/bed.hpp"
 #include "bed/raster.hpp"
 #include "bed/surface.hpp"
 #include "reference/analytic.hpp"
@@ -207,9 +208,9 @@ double resolve_release_on_dem(Case& c, const Rasters& rasters, const char* pkey,
   return cells_inside;
 }
 
-// The bed resampled in its mean plane's frame (c.surface), and what it implies: bed.inclination,
-// length and width (given too, as in a resolved case read back, they must be the surface's), and
-// the release thickness normal to the mean plane.
+// The bed resampled in its mean plane's frame (c.surface), the case's Bed on it (its inclination,
+// length and width are the surface's: implied_by_bed), and the release thickness normal to the
+// mean plane.
 void resolve_surface(Case& c, const toml::table& raw, const Rasters& rasters, const TerrainFail& fail) {
   if (!raw["bed"]["surface_resample"].node()) c.surface_resample = c.particle_spacing;
   try {
@@ -218,17 +219,10 @@ void resolve_surface(Case& c, const toml::table& raw, const Rasters& rasters, co
     fail("bed", "surface_file", e.what());
   }
   const Surface& s = *c.surface;
+  c.bed = std::make_shared<const Bed>(c.surface);
   if (!c.release_surface_file.empty()) c.release_thickness *= std::cos(reference::radians(s.inclination()));
-  const std::pair<const char*, double> implied[] = {
-      {"inclination", s.inclination()}, {"length", (s.nx() - 1) * s.spacing()}, {"width", (s.nz() - 1) * s.spacing()}};
-  for (const auto& [k, v] : implied)
-    if (const toml::node* n = raw["bed"][k].node(); n && !(std::abs(n->value_or(0.0) - v) <= 1e-9 * std::max(1.0, v)))
-      fail("bed", k, fmt::format("is set by bed.surface_file ({:.10g}); allowed: leave it out with a DEM", v));
-  c.inclination = s.inclination();
-  c.length = (s.nx() - 1) * s.spacing();
-  c.bed_width = (s.nz() - 1) * s.spacing();
-  if (c.inclination > 80.0)
-    fail("bed", "surface_file", fmt::format("its mean plane falls at {:.3g} deg; allowed: at most 80", c.inclination));
+  if (s.inclination() > 80.0)
+    fail("bed", "surface_file", fmt::format("its mean plane falls at {:.3g} deg; allowed: at most 80", s.inclination()));
 }
 
 // The release's volume from the rasters: the polygon's map area times the mean vertical thickness
@@ -272,7 +266,7 @@ void check_dummy_layers(const Case& c, const Raster& dem, const TerrainFail& fai
                          "({:.3g} deg) and bulges with a radius of {:.3g} m, which opens gaps of {:.2f} Δx between the "
                          "dummy particles (allowed: 0.85 Δx); fix: crop bed.surface_window to the slope the material "
                          "runs on, smooth the ground with a coarser bed.surface_resample, or refine "
-                         "numerics.particle_spacing", cell_text(dem, m.x(), m.y()), reference::degrees(beta), c.inclination,
+                         "numerics.particle_spacing", cell_text(dem, m.x(), m.y()), reference::degrees(beta), s.inclination(),
                          kappa > 0 ? 1.0 / kappa : INFINITY, gap));
       }
     }

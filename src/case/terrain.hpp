@@ -16,8 +16,8 @@ namespace gransph {
 // fail(section, key, what) throws (the loader's CaseError, naming the file and any --set).
 using TerrainFail = std::function<void(const std::string& section, const std::string& key, const std::string& what)>;
 
-// Reads the rasters and builds c.surface (and c.release_top, c.release_thickness); sets
-// bed.inclination, bed.length and bed.width from the surface. No DEM: refuses release keys.
+// Reads the rasters and builds c.surface and the case's Bed on it (and c.release_top,
+// c.release_thickness). No DEM: refuses release keys.
 void resolve_terrain(Case& c, const toml::table& raw, const std::filesystem::path& case_dir, const TerrainFail& fail);
 
 // x,y rows [m] of a CSV file (a first line that is not two numbers is a header; blank lines and #

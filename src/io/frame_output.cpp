@@ -32,9 +32,9 @@ template <int Dim>
 FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Particles<Dim>& initial, const Kernel& W,
                               const Material& material)
     : FrameOutput(c, dir, W, material) {
-  initial_front_ = front_position(initial, bed_, dx_, gap_, front_geometry_);
+  initial_front_ = front_position(initial, *bed_, dx_, gap_, front_geometry_);
   if constexpr (Dim == 3)
-    if (const Surface* s = bed_.surface()) hazard_ = std::make_unique<HazardMaps>(*s, dx_, initial, c.release_volume);
+    if (const Surface* s = bed_->surface()) hazard_ = std::make_unique<HazardMaps>(*s, dx_, initial, c.release_volume);
 }
 
 template <int Dim>
@@ -76,7 +76,7 @@ void FrameOutput<Dim>::write_piece(const Particles<Dim>& owned, double time, int
   std::error_code ec;
   fs::create_directories(folder, ec);  // by whichever rank comes first
   if (ec && !fs::is_directory(folder)) throw Error("cannot create the folder " + folder.string() + ": " + ec.message());
-  write_vtu(folder / piece_name(frame, rank), owned, {time, dx_, bed_});
+  write_vtu(folder / piece_name(frame, rank), owned, {time, dx_, *bed_});
   seconds_ += omp_get_wtime() - t0;
 }
 
@@ -87,14 +87,14 @@ FrameDiagnostics FrameOutput<Dim>::write(const Particles<Dim>& p, double time, i
     write_pvtu_of_pieces(time, pieces);
   } else {
     const std::string frame = fmt::format("{}_{:06d}", name_, frames_);
-    write_vtu(dir_ / "frames" / (frame + ".vtu"), p, {time, dx_, bed_});
+    write_vtu(dir_ / "frames" / (frame + ".vtu"), p, {time, dx_, *bed_});
     pvd_.add(time, "frames/" + frame + ".vtu");
   }
-  FrameDiagnostics d = measure(p, bed_, time, dx_, gap_, initial_front_, stress_free_, front_geometry_);
+  FrameDiagnostics d = measure(p, *bed_, time, dx_, gap_, initial_front_, stress_free_, front_geometry_);
   if constexpr (Dim == 3)
     if (hazard_) {
       // On a DEM the travel is the 3D one, from the release's crown (io/hazard_maps.hpp).
-      const BulkExtent bulk = gransph::bulk_of(gransph::bulk_runs(p, bed_, gap_, front_geometry_), gap_);
+      const BulkExtent bulk = gransph::bulk_of(gransph::bulk_runs(p, *bed_, gap_, front_geometry_), gap_);
       const HazardMaps::Travel t = hazard_->sample(p, time, bulk.begin, bulk.end);
       d.horizontal_travel = t.horizontal, d.travel_angle = t.angle;
     }
@@ -115,7 +115,7 @@ void FrameOutput<Dim>::write_pvtu_of_pieces(double time, int pieces) {
   const std::string frame = fmt::format("{}_{:06d}", name_, frames_);
   std::vector<std::string> files;
   for (int r = 0; r < pieces; ++r) files.push_back(frame + "/" + piece_name(frame, r));
-  write_pvtu<Dim>(dir_ / "frames" / (frame + ".pvtu"), {time, dx_, bed_}, files);
+  write_pvtu<Dim>(dir_ / "frames" / (frame + ".pvtu"), {time, dx_, *bed_}, files);
   pvd_.add(time, "frames/" + frame + ".pvtu");
 }
 
@@ -132,7 +132,7 @@ void FrameOutput<Dim>::append_row(const FrameDiagnostics& d) {
 
 template <int Dim>
 std::vector<BulkRun> FrameOutput<Dim>::bulk_runs(const Particles<Dim>& owned) const {
-  return gransph::bulk_runs(owned, bed_, gap_, front_geometry_);
+  return gransph::bulk_runs(owned, *bed_, gap_, front_geometry_);
 }
 
 template <int Dim>
@@ -142,12 +142,12 @@ BulkExtent FrameOutput<Dim>::bulk_of(std::vector<BulkRun> runs) const {
 
 template <int Dim>
 FramePartial FrameOutput<Dim>::partial(const Particles<Dim>& owned, const BulkExtent& bulk) const {
-  return frame_partial(owned, bed_, bulk, dx_, stress_free_, front_geometry_);
+  return frame_partial(owned, *bed_, bulk, dx_, stress_free_, front_geometry_);
 }
 
 template <int Dim>
 FrameDiagnostics FrameOutput<Dim>::diagnostics(const FramePartial& all, const BulkExtent& bulk, double time) const {
-  return frame_diagnostics(all, bulk, bed_, time, dx_, initial_front_, front_geometry_);
+  return frame_diagnostics(all, bulk, *bed_, time, dx_, initial_front_, front_geometry_);
 }
 
 template <int Dim>
@@ -163,9 +163,9 @@ FrameDiagnostics FrameOutput<Dim>::write_measured(const FrameDiagnostics& d, int
 template <int Dim>
 void FrameOutput<Dim>::write_deposit_profile(const Particles<Dim>& p, const Kernel& W, const ProfileReduce& reduce,
                                              bool write) const {
-  const bool profiled = !simple_shear_ && !bed_.surface();  // (on a DEM: the hazard maps)
+  const bool profiled = !simple_shear_ && !bed_->surface();  // (on a DEM: the hazard maps)
   std::vector<ProfilePoint> points;
-  if (profiled) points = deposit_profile(p, bed_, W, dx_, gap_, reduce);  // (every rank: collective)
+  if (profiled) points = deposit_profile(p, *bed_, W, dx_, gap_, reduce);  // (every rank: collective)
   if (!write) return;
   if (hazard_) hazard_->write(dir_ / "maps");
   if (!profiled) return;

@@ -71,7 +71,7 @@ class FrameOutput {
   std::filesystem::path dir_;
   std::string name_;
   double dx_, gap_;
-  Bed bed_;
+  std::shared_ptr<const Bed> bed_;  // the case's (Case::bed)
   double shear_rate_;
   bool simple_shear_;
   void append_row(const FrameDiagnostics& d);

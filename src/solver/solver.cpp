@@ -33,7 +33,7 @@ Solver<Dim>::Solver(const Case& c)
       corrected_gradient_(c.corrected_gradient),
       summation_density_(c.summation_density) {
   const bool shear = c.setup_kind == Setup::simple_shear;
-  if (!shear) gravity_ = bed_.template gravity<Dim>(c.gravity);
+  if (!shear) gravity_ = bed_->template gravity<Dim>(c.gravity);
   nbr_.set_skin(neighbour_skin_ratio * kernel_.support());
   // The bed and walls stay put (the shear frame moves with the flow): the list keeps their cells,
   // and lists only the boundary rows next to the material (boundary_rows(), read below).
@@ -41,7 +41,7 @@ Solver<Dim>::Solver(const Case& c)
   // The case's particles, with the density that carries each one's initial stress (the state
   // pressure's ρ_c(1 + p₀/K)) at the lattice's volume.
   auto build = [&](Particles<Dim> p) {
-    p = build_particles<Dim>(c, bed_, domain_, std::move(p));
+    p = build_particles<Dim>(c, *bed_, domain_, std::move(p));
     for (std::size_t a = 0; a < p.n_material; ++a) {
       const double rho = material_.initial_density(p.sigma[a], p.rho[a]);
       if (rho != p.rho[a]) p.mass[a] *= rho / p.rho[a], p.rho[a] = rho;
@@ -50,7 +50,7 @@ Solver<Dim>::Solver(const Case& c)
   };
   const Communicator& comm = Communicator::world();
   if (comm.parallel()) {
-    if (bed_.surface())
+    if (bed_->surface())
       throw Error(fmt::format("a bed on a DEM (bed.surface_file) runs on one rank for now (started with {} ranks; its "
                               "hazard maps are gathered on one): run it without mpirun", comm.size()));
     if (shear)
@@ -350,7 +350,7 @@ void Solver<Dim>::check_domain() const {
     const V& x = p_.x[a];
     bool out = !x.allFinite() || !p_.u[a].allFinite();
     if (!out) {
-      const BedPoint b = bed_.template local<Dim>(x);
+      const BedPoint b = bed_->template local<Dim>(x);
       out = !(b.s >= d.smin && b.s <= d.smax && b.n >= d.nmin);  // (NaN off a surface's data: out)
     }
     if constexpr (Dim == 3) out = out || x.z() < d.zmin || x.z() > d.zmax;
@@ -365,11 +365,11 @@ std::string Solver<Dim>::domain_error(std::size_t bad) const {
   const V& x = p_.x[bad];
   std::string what, cause;
   const bool finite = x.allFinite() && p_.u[bad].allFinite();
-  const BedPoint b = finite ? bed_.template local<Dim>(x) : BedPoint{0.0, 0.0};
+  const BedPoint b = finite ? bed_->template local<Dim>(x) : BedPoint{0.0, 0.0};
   if (!finite) {
     what = "a non-finite position or velocity";
     cause = "the run became unstable: a time step too large (lower numerics.cfl) or a spacing too coarse";
-  } else if (const Surface* s = bed_.surface(); s && !(b.s >= d.smin && b.s <= d.smax && x[Dim - 1] >= d.zmin &&
+  } else if (const Surface* s = bed_->surface(); s && !(b.s >= d.smin && b.s <= d.smax && x[Dim - 1] >= d.zmin &&
                                                        x[Dim - 1] <= d.zmax && !std::isnan(b.n))) {
     const Eigen::Vector2d m = s->map_of(Eigen::Vector3d(x[0], x[1], x[Dim - 1]));
     what = fmt::format("left the DEM (at map ({:.7g}, {:.7g}){})", m.x(), m.y(),

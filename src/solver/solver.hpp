@@ -100,7 +100,7 @@ class Solver {
   const Material& material() const { return material_; }
   const Kernel& kernel() const { return kernel_; }
   const Domain& domain() const { return domain_; }
-  const Bed& bed() const { return bed_; }
+  const Bed& bed() const { return *bed_; }
   double time() const { return time_; }
   long steps() const { return steps_; }
   double p_wave_speed() const { return c_p_; }
@@ -174,7 +174,7 @@ class Solver {
   Material material_;
   DiffusionParameters diffusion_;
   Kernel kernel_;
-  Bed bed_;
+  std::shared_ptr<const Bed> bed_;  // the case's (Case::bed)
   Domain domain_;
   Particles<Dim> p_;
   NeighbourList<Dim> nbr_;

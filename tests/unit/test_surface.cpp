@@ -78,10 +78,12 @@ double plane(double e, double th_deg) { return -std::tan(th_deg * M_PI / 180.0) 
 TEST_CASE("a DEM of an inclined plane: its frame is the straight bed's, its queries the coordinates", "[bed][surface]") {
   const fs::path dem = write_dem("plane25.tif", 60, 40, 0.01, 1000.0, 2000.4, [](double e, double) { return plane(e, 25.0); });
   const Case c = load_case_from_string(terrain_case(dem.string()), (dir() / "t.toml").string());
-  const Bed bed = bed_of(c);
+  const Bed& bed = *c.bed;
   REQUIRE(bed.surface());
   CHECK(bed.frame_inclination() == Approx(25.0).epsilon(1e-9));
-  CHECK(c.inclination == Approx(25.0).epsilon(1e-9));
+  // bed.inclination keeps what the file said (nothing); the resolved case shows the surface's.
+  CHECK(c.inclination == 0.0);
+  CHECK(c.resolved["bed"]["inclination"].value_or(0.0) == bed.frame_inclination());
   // The frame's x axis points down the fall line (east here), y normal to the plane.
   const Eigen::Vector3d down = bed.to_world().col(0);
   CHECK(down.x() == Approx(std::cos(25.0 * M_PI / 180.0)));
@@ -118,7 +120,7 @@ TEST_CASE("dummy layers follow a curved DEM along its normal: no two closer than
   };
   const fs::path dem = write_dem("bumpy.tif", 120, 80, 0.005, 1000.0, 2000.4, z);
   const Case c = load_case_from_string(terrain_case(dem.string()), (dir() / "t.toml").string());
-  const Bed bed = bed_of(c);
+  const Bed& bed = *c.bed;
   Domain d{};
   const Particles<3> p = build_particles<3>(c, bed, d);
   std::vector<Vec<3>> dummies(p.x.begin() + static_cast<long>(p.n_material), p.x.end());
@@ -238,7 +240,7 @@ TEST_CASE("a sliding surface: the release is the ground between the two rasters,
       (dir() / "t.toml").string());
   // The thickness normal to the slope: 3 cm × cos 30° at the deepest cell.
   CHECK(c.release_thickness == Approx(0.03 * std::cos(M_PI / 6)).epsilon(0.01));
-  const Bed bed = bed_of(c);
+  const Bed& bed = *c.bed;
   Domain d{};
   const Particles<3> p = build_particles<3>(c, bed, d);
   // 2.6 cm in the middle: three particles deep at 1 cm.

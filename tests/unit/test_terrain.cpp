@@ -10,6 +10,7 @@
 
 #include "case/case.hpp"
 #include "case/geometry.hpp"
+#include "solver/solver.hpp"
 #include "core/error.hpp"
 
 using namespace gransph;
@@ -49,7 +50,7 @@ struct LayerCheck {
   double max_gap = 0.0, min_apart = std::numeric_limits<double>::infinity();
 };
 LayerCheck check_layers(const Case& c) {
-  const Bed bed = bed_of(c);
+  const Bed& bed = *c.bed;
   Domain d{};
   const Particles<2> p = build_particles<2>(c, bed, d);
   const double dx = c.particle_spacing;
@@ -74,15 +75,23 @@ LayerCheck check_layers(const Case& c) {
 
 TEST_CASE("a profile sets the bed's inclination and length; a flume adds a level run-out", "[case][terrain]") {
   const Case c = load_case_from_string(with_bed("profile = [[0, 0.3], [0.4, 0.0], [1.0, 0.0]]"), "cases/t.toml");
-  CHECK(c.inclination == Approx(36.8699));
-  CHECK(c.length == Approx(1.1));
-  const Bed bed = bed_of(c);
+  // The keys keep what the file said; the Bed answers what the profile implies.
+  CHECK(c.inclination == 0.0);
+  CHECK(c.length == 0.0);
+  const Bed& bed = *c.bed;
+  CHECK(bed.frame_inclination() == Approx(36.8699));
   CHECK(bed.segments() == 2);
   CHECK(bed.length() == Approx(1.1));
-  // The resolved case reads back (its inclination and length are the profile's).
+  // The resolved case shows them, and reads back.
+  CHECK(c.resolved["bed"]["inclination"].value_or(0.0) == bed.frame_inclination());
+  CHECK(c.resolved["bed"]["length"].value_or(0.0) == bed.length());
   CHECK(to_toml(load_case_from_string(to_toml(c), "cases/t.toml")) == to_toml(c));
+  // The loader built the Bed once: the solver computes on that one (and a copy of the case shares it).
+  const Case copy = c;
+  const Solver<2> s(copy);
+  CHECK(&s.bed() == c.bed.get());
   const Case f = load_case_from_string(with_bed("inclination = 30.0\nlength = 0.5\nrunout_length = 0.8"), "cases/f.toml");
-  const Bed flume = bed_of(f);
+  const Bed& flume = *f.bed;
   CHECK(flume.segments() == 2);
   CHECK(flume.length() == Approx(1.3));
   CHECK(flume.frame_inclination() == Approx(30.0));
@@ -151,7 +160,7 @@ TEST_CASE("a column on a later segment stands on it, with the K0 stress of that 
   // vertical stress (in the world) ρ g depth.
   const Case c = load_case_from_string(with_bed("profile = [[0, 0.1], [0.275, 0.0], [1.0, 0.0]]", "position = 0.5"),
                                        "cases/t.toml");
-  const Bed bed = bed_of(c);
+  const Bed& bed = *c.bed;
   Domain d{};
   const Particles<2> p = build_particles<2>(c, bed, d);
   const Eigen::Matrix3d R = bed.to_world();

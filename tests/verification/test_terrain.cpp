@@ -56,7 +56,7 @@ TEST_CASE("a collapse on a level run-out is the same whichever way the solver's 
   const double kink = 0.5 / std::cos(30.0 * M_PI / 180.0);
   const Case turned = load_case_from_string(
       collapse("profile = [[0.0, 0.288675134594813], [0.5, 0.0], [1.5, 0.0]]", kink + 0.45), "cases/turned.toml");
-  REQUIRE(bed_of(turned).frame_inclination() == Approx(30.0));
+  REQUIRE(turned.bed->frame_inclination() == Approx(30.0));
   const Spread a = run(level, 0.4), b = run(turned, 0.4);
   INFO("level: runout " << a.runout << " height " << a.height);
   INFO("turned: runout " << b.runout << " height " << b.height);
