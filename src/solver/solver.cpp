@@ -16,7 +16,7 @@
 namespace gransph {
 
 template <int Dim>
-Solver<Dim>::Solver(const Case& c)
+Solver<Dim>::Solver(const Case& c, std::optional<Particles<Dim>> given)
     : case_data_(c),
       material_(Material::from_case(c)),
       diffusion_{c.diffusion_model, c.eta_min, c.eta_max, Dim, std::sin(c.friction_angle * reference::degree)},
@@ -41,6 +41,11 @@ Solver<Dim>::Solver(const Case& c)
   // The case's particles, with the density that carries each one's initial stress (the state
   // pressure's ρ_c(1 + p₀/K)) at the lattice's volume.
   auto build = [&](Particles<Dim> p) {
+    if (given) {
+      constexpr double inf = std::numeric_limits<double>::infinity();
+      domain_ = Domain{-inf, inf, -inf, -inf, inf, 0};
+      return std::move(*given);
+    }
     p = build_particles<Dim>(c, *bed_, domain_, std::move(p));
     for (std::size_t a = 0; a < p.n_material; ++a) {
       const double rho = material_.initial_density(p.sigma[a], p.rho[a]);
@@ -49,6 +54,8 @@ Solver<Dim>::Solver(const Case& c)
     return p;
   };
   const Communicator& comm = Communicator::world();
+  if (given && (comm.parallel() || c.periodic))
+    throw Error("a hand-made particle set runs on one rank, on a bed that is not periodic");
   if (comm.parallel()) {
     if (bed_->surface())
       throw Error(fmt::format("a bed on a DEM (bed.surface_file) runs on one rank for now (started with {} ranks; its "

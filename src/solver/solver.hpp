@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "case/case.hpp"
@@ -54,7 +55,9 @@ class Solver {
  public:
   using V = Vec<Dim>;
   using M = Mat<Dim>;
-  explicit Solver(const Case& c);
+  // The case's particles from its builders; or `particles`, a hand-made set in place of them (one
+  // rank, no periodic bed: a phase tested on its own), with no domain to leave.
+  explicit Solver(const Case& c, std::optional<Particles<Dim>> particles = std::nullopt);
 
   // Advance by dt (≤ stable_dt()) with the case's driver.
   void step(double dt) { (this->*driver_)(dt); }

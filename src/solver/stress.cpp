@@ -46,6 +46,16 @@ inline double free_surface_summation(double rho_sum, double rho_prev, double rho
   return rho_sum + std::max(0.0, rho_prev - rho_sum) * rho0 / rho_prev;
 }
 
+// δ-SPH density diffusion δ h c_p ∇²(ρ − ρ_static) (Molteni & Colagrossi 2009, docs/method.md §6.1):
+// the geostatic difference of the state pressure's density, ρ_c (1 + 2K₀)/3 ρ₀ g_n y_ab/K (the mean
+// stress of σ_v = ρ₀ g depth with σ_h = σ_zz = K₀ σ_v), is removed, so the geostatic state is left
+// alone. It varies with the depth normal to the bed (y of the computational frame) only: g_n = g_y.
+pairs::DensityDiffusion density_diffusion(const Case& c, double h, double c_p, double rho0, double bulk_modulus,
+                                          double g_normal, double eps) {
+  const double static_drho = c.critical_density * rho0 * (1.0 + 2.0 * c.k0) / (3.0 * bulk_modulus);
+  return {c.density_diffusion * h * c_p, static_drho * g_normal, eps};
+}
+
 // Kernel-gradient correction ∇u A⁻¹ (A's upper triangle summed): exact for a linear velocity field,
 // applied where A is well conditioned (det A > 0.25; near-isolated particles keep the standard form).
 template <int Dim>
@@ -66,15 +76,9 @@ void Solver<Dim>::velocity_gradient_and_stress(double dt, const Model& material)
   const double eta0 = material.shear_modulus() * dt;  // μ_e Δt (I&G 13)
   const bool moving_walls = case_data_.setup_kind == Setup::simple_shear;
   const double zeta_hc = case_data_.stress_diffusion * h_ * c_p_, eps = 0.01 * h_ * h_;
-  // δ-SPH density diffusion δ h c_p ∇²(ρ − ρ_static) (Molteni & Colagrossi 2009, docs/method.md §6.1):
-  // the geostatic difference of the state pressure's density, ρ_c (1 + 2K₀)/3 ρ₀ g_n y_ab/K (the mean
-  // stress of σ_v = ρ₀ g depth with σ_h = σ_zz = K₀ σ_v), is removed, so the geostatic state is left alone.
-  const double delta_hc = case_data_.density_diffusion * h_ * c_p_;
-  // The geostatic state varies with the depth normal to the bed (y of the computational frame) only.
-  const double static_drho =
-      case_data_.critical_density * rho0_ * (1.0 + 2.0 * case_data_.k0) / (3.0 * material.bulk_modulus());
-  const double g_normal = gravity_[1];
-  const pairs::DensityDiffusion diffusion{delta_hc, static_drho * g_normal, eps}, no_diffusion{0.0, 0.0, eps};
+  const pairs::DensityDiffusion diffusion = density_diffusion(case_data_, h_, c_p_, rho0_, material.bulk_modulus(),
+                                                              gravity_[1], eps),
+                                no_diffusion{0.0, 0.0, eps};
   const Substeps substeps{case_data_.substep_increment, case_data_.max_substeps};
   const auto& volume = volume_;
   auto& sigma_new = sigma_new_;

@@ -14,6 +14,7 @@ add_executable(unit_tests
   test_reference.cpp
   test_paraview_script.cpp
   test_particles.cpp
+  test_phase.cpp
 )
 target_link_libraries(unit_tests PRIVATE gransph_solver gransph_reference gransph_catch_main)
 target_compile_definitions(unit_tests PRIVATE GRANSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
