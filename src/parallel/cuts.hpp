@@ -13,9 +13,7 @@
 // A particle within `halo` of a region along every axis (the region grown by `halo`, a box) is a
 // ghost there: a particle's neighbours within the search radius, and the particles of its
 // search-radius cell (parallel/slabs.hpp, rekey), are then all on its owner.
-#include <cstdint>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "core/types.hpp"

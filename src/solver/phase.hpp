@@ -2,7 +2,6 @@
 // What the solver's phase files (solver.cpp, boundary.cpp, stress.cpp, momentum.cpp) share: the
 // run-time options chosen once outside a loop, and the phase timers.
 #include <type_traits>
-#include <utility>
 
 #include <omp.h>
 

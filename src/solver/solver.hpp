@@ -6,7 +6,6 @@
 // velocity → stress. Works in the computational frame of the Bed (bed/bed.hpp): for a straight
 // bed the bed-aligned frame, gravity g(sin θ, −cos θ[, 0]).
 #include <algorithm>
-#include <array>
 #include <memory>
 #include <optional>
 #include <string>

@@ -1,5 +1,7 @@
 #include "sph/kernel.hpp"
 
+#include <cmath>
+
 #include "core/error.hpp"
 
 namespace gransph {

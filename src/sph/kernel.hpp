@@ -1,9 +1,7 @@
 #pragma once
 // Smoothing kernels with compact support 2h (docs/method.md §2): cubic B-spline (default, Bui et al.
 // 2008) and Wendland C2. `gradient_factor(r)` = (dW/dr)/r, so ∇_a W_ab = gradient_factor(r_ab) x_ab.
-#include <cmath>
 #include <string>
-
 
 namespace gransph {
 
