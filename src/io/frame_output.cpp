@@ -54,6 +54,20 @@ FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Kernel& 
       pvd_(dir / (c.name + ".pvd")) {}  // (on a DEM the hazard maps need the initial particles: above)
 
 template <int Dim>
+void FrameOutput<Dim>::start_hazard_maps(const Case& c, const Particles<Dim>& owned, const ProfileReduce& reduce) {
+  if constexpr (Dim == 3)
+    if (const Surface* s = bed_->surface()) hazard_ = std::make_unique<HazardMaps>(*s, dx_, owned, c.release_volume, reduce);
+}
+
+template <int Dim>
+HazardMaps::Travel FrameOutput<Dim>::sample_hazard_maps(const Particles<Dim>& owned, double time, const BulkExtent& bulk,
+                                                        const ProfileReduce& reduce) {
+  if constexpr (Dim == 3)
+    if (hazard_) return hazard_->sample(owned, time, bulk.begin, bulk.end, reduce);
+  return {};
+}
+
+template <int Dim>
 void FrameOutput<Dim>::continue_from(const Checkpoint<Dim>& ck) {
   pvd_ = PvdFile(dir_ / (name_ + ".pvd"), ck.pvd_frames);
   diagnostics_csv_ = ck.diagnostics_csv;

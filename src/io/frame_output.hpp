@@ -34,6 +34,11 @@ class FrameOutput {
   // every rank's runs (bulk_runs, bulk_of below) before the first frame.
   FrameOutput(const Case& c, const std::filesystem::path& dir, const Kernel& W, const Material& material);
   void set_initial_front(const BulkExtent& bulk) { initial_front_ = bulk.end + 0.5 * dx_; }
+  // On several ranks, on a DEM: the hazard maps from every rank's share of the initial particles,
+  // and each frame's sample of them (every rank calls both, with the reductions over the ranks).
+  void start_hazard_maps(const Case& c, const Particles<Dim>& owned, const ProfileReduce& reduce);
+  HazardMaps::Travel sample_hazard_maps(const Particles<Dim>& owned, double time, const BulkExtent& bulk,
+                                        const ProfileReduce& reduce);
 
   // Continues the frames and tables of a checkpoint.
   void continue_from(const Checkpoint<Dim>& ck);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
+#include <utility>
 
 #include "reference/analytic.hpp"
 
@@ -10,24 +12,49 @@ namespace gransph {
 
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr double depth_units = 1099511627776.0;  // 2⁴⁰: a depth in integers of 2⁻⁴⁰ Δx (exact sums)
+constexpr double volume_units = 1073741824.0;    // 2³⁰: a volume in integers of 2⁻³⁰ Δx³
+
+// The largest of v over the ranks.
+double max_over_ranks(double v, const ProfileReduce& reduce) {
+  reduce.max(&v, 1);
+  return v;
 }
 
-HazardMaps::HazardMaps(const Surface& surface, double dx, const Particles<3>& initial, double release_volume)
+// The largest (a, b) over the ranks, a first: b is the largest among those with the largest a.
+std::pair<double, double> max_pair_over_ranks(double a, double b, const ProfileReduce& reduce) {
+  const double a_max = max_over_ranks(a, reduce);
+  return {a_max, max_over_ranks(a == a_max ? b : -std::numeric_limits<double>::infinity(), reduce)};
+}
+}  // namespace
+
+HazardMaps::HazardMaps(const Surface& surface, double dx, const Particles<3>& initial, double release_volume,
+                       const ProfileReduce& reduce)
     : surface_(surface), dx_(dx), release_volume_(release_volume) {
   const std::size_t cells = surface.dem().z.size();
   max_height_.assign(cells, 0.0), max_speed_.assign(cells, 0.0), arrival_.assign(cells, nan);
-  crown_elevation_ = -std::numeric_limits<double>::infinity();
+  // The crown: the highest particle (the largest x, then z, among equals), over the ranks.
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double top = -inf, x = -inf, z = -inf;
+  long volume = 0;
+  const double unit = dx * dx * dx / volume_units;
   for (std::size_t a = 0; a < initial.n_material; ++a) {
-    released_volume_ += initial.mass[a] / initial.rho[a];
+    volume += std::llround(initial.mass[a] / initial.rho[a] / unit);
     const Eigen::Vector3d w = surface.world_of(initial.x[a]);
-    if (w.y() > crown_elevation_) crown_elevation_ = w.y(), crown_ = Eigen::Vector2d(w.x(), w.z());
+    if (w.y() > top || (w.y() == top && (w.x() > x || (w.x() == x && w.z() > z)))) top = w.y(), x = w.x(), z = w.z();
   }
+  reduce.sum(&volume, 1);
+  released_volume_ = static_cast<double>(volume) * unit;
+  const auto [top_all, x_all] = max_pair_over_ranks(top, x, reduce);
+  const double z_all = max_over_ranks(top == top_all && x == x_all ? z : -inf, reduce);
+  crown_elevation_ = top_all, crown_ = Eigen::Vector2d(x_all, z_all);
 }
 
-std::vector<double> HazardMaps::depth(const Particles<3>& p) const {
+std::vector<double> HazardMaps::depth(const Particles<3>& p, const ProfileReduce& reduce) const {
   const Raster& r = surface_.dem();
-  std::vector<double> d(r.z.size(), 0.0);
-  const double area = r.cell_x() * r.cell_y();
+  std::vector<long> d(r.z.size(), 0);
+  const double area = r.cell_x() * r.cell_y(), unit = dx_ / depth_units;
+  auto add = [&](int row, int col, double share) { d[static_cast<std::size_t>(row) * r.columns + col] += std::llround(share / unit); };
   for (std::size_t a = 0; a < p.n_material; ++a) {
     const Eigen::Vector2d m = surface_.map_of(p.x[a]);
     // Bilinear shares among the four cell centres around the map point (clamped at the grid's edge).
@@ -35,37 +62,43 @@ std::vector<double> HazardMaps::depth(const Particles<3>& p) const {
     const double fr = std::clamp((r.geotransform[3] - m.y()) / r.cell_y() - 0.5, 0.0, r.rows - 1.0);
     const int c0 = std::min(static_cast<int>(fc), r.columns - 2), r0 = std::min(static_cast<int>(fr), r.rows - 2);
     const double u = fc - c0, v = fr - r0, vol = p.mass[a] / p.rho[a] / area;
-    d[static_cast<std::size_t>(r0) * r.columns + c0] += (1 - u) * (1 - v) * vol;
-    d[static_cast<std::size_t>(r0) * r.columns + c0 + 1] += u * (1 - v) * vol;
-    d[static_cast<std::size_t>(r0 + 1) * r.columns + c0] += (1 - u) * v * vol;
-    d[static_cast<std::size_t>(r0 + 1) * r.columns + c0 + 1] += u * v * vol;
+    add(r0, c0, (1 - u) * (1 - v) * vol), add(r0, c0 + 1, u * (1 - v) * vol);
+    add(r0 + 1, c0, (1 - u) * v * vol), add(r0 + 1, c0 + 1, u * v * vol);
   }
-  return d;
+  reduce.sum(d.data(), static_cast<int>(d.size()));
+  std::vector<double> out(d.size());
+  for (std::size_t k = 0; k < d.size(); ++k) out[k] = static_cast<double>(d[k]) * unit;
+  return out;
 }
 
-HazardMaps::Travel HazardMaps::sample(const Particles<3>& p, double time, double bulk_begin, double bulk_end) {
+HazardMaps::Travel HazardMaps::sample(const Particles<3>& p, double time, double bulk_begin, double bulk_end,
+                                      const ProfileReduce& reduce) {
   const Raster& r = surface_.dem();
-  last_depth_ = depth(p);
+  last_depth_ = depth(p, reduce);
   const double arrived = 0.05 * dx_;
   for (std::size_t k = 0; k < last_depth_.size(); ++k) {
     max_height_[k] = std::max(max_height_[k], last_depth_[k]);
     if (std::isnan(arrival_[k]) && last_depth_[k] >= arrived) arrival_[k] = time;
   }
-  Travel t;
-  double farthest = 0, drop = 0;
+  std::vector<double> speed(max_speed_.size(), 0.0);
+  double farthest = 0, drop = -std::numeric_limits<double>::infinity();
   for (std::size_t a = 0; a < p.n_material; ++a) {
     const Eigen::Vector2d m = surface_.map_of(p.x[a]);
     const auto [col, row] = r.cell_of(m.x(), m.y());
     if (col >= 0 && row >= 0 && col < r.columns && row < r.rows) {
-      double& s = max_speed_[static_cast<std::size_t>(row) * r.columns + col];
+      double& s = speed[static_cast<std::size_t>(row) * r.columns + col];
       s = std::max(s, p.u[a].norm());
     }
     const double along = p.x[a].x();
     if (along < bulk_begin || along > bulk_end) continue;
     const Eigen::Vector3d w = surface_.world_of(p.x[a]);
-    const double L = std::hypot(w.x() - crown_.x(), w.z() - crown_.y());
-    if (L > farthest) farthest = L, drop = crown_elevation_ - w.y();
+    const double L = std::hypot(w.x() - crown_.x(), w.z() - crown_.y()), D = crown_elevation_ - w.y();
+    if (L > farthest || (L == farthest && D > drop)) farthest = L, drop = D;
   }
+  reduce.max(speed.data(), static_cast<int>(speed.size()));
+  for (std::size_t k = 0; k < speed.size(); ++k) max_speed_[k] = std::max(max_speed_[k], speed[k]);
+  std::tie(farthest, drop) = max_pair_over_ranks(farthest, drop, reduce);
+  Travel t;
   t.horizontal = farthest;
   if (farthest > 0) t.angle = std::atan2(drop, farthest) / reference::degree;
   travel_ = t;

@@ -10,6 +10,11 @@
 // four cells around its map point (bilinearly), so that the deposit integrates to the material's
 // volume; speeds by the cell holding the particle. Sampled at every frame (case.output_interval).
 //
+// On several ranks each rank samples its own material and the maps are reduced over the ranks
+// (ProfileReduce): the depths as integer sums (fixed point, 2⁻⁴⁰ Δx), the speeds and the travel as
+// maxima (the travel's farthest point by distance, then by drop), so the maps are the same to the
+// bit for any split of the material, one rank included.
+//
 // The travel angle (Fahrböschung) in 3D: from the release's crown (its highest particle at t = 0) to
 // the bulk's farthest point from it in map distance, atan(drop / horizontal distance).
 #include <filesystem>
@@ -18,22 +23,26 @@
 #include <vector>
 
 #include "bed/surface.hpp"
+#include "diagnostics/diagnostics.hpp"
 #include "particles/particles.hpp"
 
 namespace gransph {
 
 class HazardMaps {
  public:
-  // `initial`: the run's particles at t = 0 (the crown, the released volume).
+  // `initial`: the run's particles at t = 0 (the crown, the released volume): this rank's share,
+  // with `reduce` over the ranks.
   // `release_volume`: the release's from the rasters (Case::release_volume), which the deposit is held to.
-  HazardMaps(const Surface& surface, double dx, const Particles<3>& initial, double release_volume);
+  HazardMaps(const Surface& surface, double dx, const Particles<3>& initial, double release_volume,
+             const ProfileReduce& reduce = {});
 
   // The frame at `time`: the maps' maxima and arrivals; the travel of the bulk (the material
   // particles whose `along` lies in [bulk_begin, bulk_end], Bed::local's s) from the crown.
   struct Travel {
     double horizontal = 0, angle = NAN;  // [m], [deg] (NaN before the bulk moves away from the crown)
   };
-  Travel sample(const Particles<3>& p, double time, double bulk_begin, double bulk_end);
+  // On several ranks every rank calls it with its share and `reduce`.
+  Travel sample(const Particles<3>& p, double time, double bulk_begin, double bulk_end, const ProfileReduce& reduce = {});
 
   // Writes the four maps into `dir` (the last sample is the deposit); the figures for run.json:
   // the release's volume from the rasters, the particles' at t = 0 and the deposit's [m³], the
@@ -41,8 +50,8 @@ class HazardMaps {
   std::map<std::string, double> write(const std::filesystem::path& dir) const;
   std::map<std::string, double> summary() const;
 
-  // The flow depth on the grid for the particles `p` (row by row, as Raster::z).
-  std::vector<double> depth(const Particles<3>& p) const;
+  // The flow depth on the grid for the particles `p` (row by row, as Raster::z), summed over the ranks.
+  std::vector<double> depth(const Particles<3>& p, const ProfileReduce& reduce = {}) const;
 
  private:
   const Surface& surface_;

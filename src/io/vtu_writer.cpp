@@ -240,6 +240,27 @@ void write_vtu(const std::filesystem::path& path, const Particles<Dim>& p, const
   write_grid(path, frame_grid(p, info));
 }
 
+namespace {
+// The string arrays of `fd` (a DEM's CRS) as VTK's XML writer writes them in ASCII: the elements
+// between its <FieldData> tags, so that the parallel reader reads them as the pieces' own.
+std::string string_arrays_xml(vtkFieldData* fd) {
+  vtkNew<vtkUnstructuredGrid> strings;
+  for (int k = 0; k < fd->GetNumberOfArrays(); ++k)
+    if (auto* a = vtkStringArray::SafeDownCast(fd->GetAbstractArray(k))) strings->GetFieldData()->AddArray(a);
+  if (strings->GetFieldData()->GetNumberOfArrays() == 0) return "";
+  vtkNew<vtkXMLUnstructuredGridWriter> w;
+  w->SetInputData(strings);
+  w->SetDataModeToAscii();
+  w->WriteToOutputStringOn();
+  if (!w->Write()) throw Error("cannot lay out the frame's string field data");
+  const std::string out = w->GetOutputString(), open = "<FieldData>\n", close = "</FieldData>";
+  const std::size_t a = out.find(open), b = out.find(close);
+  if (a == std::string::npos || b == std::string::npos) throw Error("cannot lay out the frame's string field data");
+  // (its lines end before the closing tag's own indentation)
+  return out.substr(a + open.size(), out.rfind('\n', b) + 1 - (a + open.size()));
+}
+}  // namespace
+
 template <int Dim>
 void write_pvtu(const std::filesystem::path& path, const FrameInfo& info, const std::vector<std::string>& pieces) {
   // The pieces' layout: the grid of no particles has every array (and the field data) they have.
@@ -251,12 +272,11 @@ void write_pvtu(const std::filesystem::path& path, const FrameInfo& info, const 
   // The field data as inline ASCII values (VTK's parallel reader takes it from the summary).
   vtkFieldData* fd = layout->GetFieldData();
   xml += "    <FieldData>\n";
-  for (int k = 0; k < fd->GetNumberOfArrays(); ++k) {
-    vtkDataArray* a = fd->GetArray(k);
-    xml += fmt::format("      <DataArray type=\"Float64\" Name=\"{}\" NumberOfTuples=\"1\" format=\"ascii\">{:.17g}</DataArray>\n",
-                       a->GetName(), a->GetComponent(0, 0));
-  }
-  xml += "    </FieldData>\n";
+  for (int k = 0; k < fd->GetNumberOfArrays(); ++k)
+    if (vtkDataArray* a = fd->GetArray(k))
+      xml += fmt::format("      <DataArray type=\"Float64\" Name=\"{}\" NumberOfTuples=\"1\" format=\"ascii\">{:.17g}</DataArray>\n",
+                         a->GetName(), a->GetComponent(0, 0));
+  xml += string_arrays_xml(fd) + "    </FieldData>\n";
   vtkPointData* pd = layout->GetPointData();
   xml += "    <PPointData Scalars=\"plastic_strain\" Vectors=\"velocity\">\n";
   for (int k = 0; k < pd->GetNumberOfArrays(); ++k) {

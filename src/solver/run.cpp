@@ -260,6 +260,7 @@ class RunLoop {
       result_.boundary_particles = static_cast<std::size_t>(counts[Count::boundary]);
       frames_.emplace(c_, dir_, solver_.kernel(), solver_.material());
       frames_->set_initial_front(bulk_over_ranks(comm_, *frames_, owned));
+      frames_->start_hazard_maps(c_, owned, profile_reduce(comm_));
     } else {
       const Particles<Dim>& initial = solver_.all_particles();
       result_.material_particles = initial.n_material;

@@ -57,9 +57,6 @@ Solver<Dim>::Solver(const Case& c, std::optional<Particles<Dim>> given)
   if (given && (comm.parallel() || c.periodic))
     throw Error("a hand-made particle set runs on one rank, on a bed that is not periodic");
   if (comm.parallel()) {
-    if (bed_->surface())
-      throw Error(fmt::format("a bed on a DEM (bed.surface_file) runs on one rank for now (started with {} ranks; its "
-                              "hazard maps are gathered on one): run it without mpirun", comm.size()));
     if (shear)
       throw Error(fmt::format("simple shear runs on one rank only (started with {} ranks): run it without mpirun",
                               comm.size()));
