@@ -163,8 +163,7 @@ void write_bookkeeping(Writer& w, const Checkpoint<Dim>& ck) {
   w.str(ck.stop_reason);
   w.pod<std::uint64_t>(ck.pvd_frames.size());
   for (const auto& [t, f] : ck.pvd_frames) w.pod(t), w.str(f);
-  w.str(ck.diagnostics_csv);
-  w.str(ck.shear_csv);
+  w.str(ck.diagnostics_csv), w.str(ck.shear_csv), w.str(ck.hazard_maps);
 }
 
 template <int Dim>
@@ -191,8 +190,7 @@ void read_bookkeeping(Reader& r, Checkpoint<Dim>& ck, std::uint64_t expected_cas
     const double t = r.pod<double>();
     ck.pvd_frames.emplace_back(t, r.str());
   }
-  ck.diagnostics_csv = r.str();
-  ck.shear_csv = r.str();
+  ck.diagnostics_csv = r.str(), ck.shear_csv = r.str(), ck.hazard_maps = r.str();
   if (ck.frames < 0 || ck.next_frame < 0 || static_cast<std::uint64_t>(ck.frames) != n_frames)
     throw CheckpointError(name, "damaged: frame bookkeeping");
 }

@@ -31,7 +31,8 @@
 namespace gransph {
 
 // 2: the dimension in the payload, no strain_rate_norm. 3: normal on the boundary particles only.
-constexpr std::uint32_t checkpoint_format_version = 3;
+// 4: the hazard maps so far (a DEM run).
+constexpr std::uint32_t checkpoint_format_version = 4;
 
 template <int Dim>
 struct Checkpoint {
@@ -49,6 +50,7 @@ struct Checkpoint {
   std::string stop_reason;
   std::vector<std::pair<double, std::string>> pvd_frames;  // (time, relative file)
   std::string diagnostics_csv, shear_csv;
+  std::string hazard_maps;  // on a DEM: HazardMaps::state() (empty otherwise)
   Particles<Dim> particles;
 };
 

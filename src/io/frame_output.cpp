@@ -73,6 +73,13 @@ void FrameOutput<Dim>::continue_from(const Checkpoint<Dim>& ck) {
   diagnostics_csv_ = ck.diagnostics_csv;
   shear_csv_ = ck.shear_csv;
   frames_ = ck.frames;
+  if (!hazard_) return;
+  if (ck.hazard_maps.empty()) throw Error("the checkpoint holds no hazard maps, and this case is on a DEM");
+  try {
+    hazard_->restore(ck.hazard_maps);
+  } catch (const std::runtime_error& e) {
+    throw Error(e.what());
+  }
 }
 
 template <int Dim>

@@ -40,7 +40,7 @@ class FrameOutput {
   HazardMaps::Travel sample_hazard_maps(const Particles<Dim>& owned, double time, const BulkExtent& bulk,
                                         const ProfileReduce& reduce);
 
-  // Continues the frames and tables of a checkpoint.
+  // Continues the frames, the tables and the hazard maps of a checkpoint.
   void continue_from(const Checkpoint<Dim>& ck);
   // Rewrites the pvd and the tables with what they hold (after a restart: as of the checkpoint;
   // an interrupted run may have written more).
@@ -65,6 +65,8 @@ class FrameOutput {
                              bool write = true) const;
   // On a DEM, the hazard maps' figures for run.json (empty otherwise).
   std::map<std::string, double> hazard_summary() const { return hazard_ ? hazard_->summary() : std::map<std::string, double>{}; }
+  // On a DEM, the hazard maps so far, for a checkpoint (empty otherwise); continue_from takes them back.
+  std::string hazard_state() const { return hazard_ ? hazard_->state() : std::string(); }
 
   int frames() const { return frames_; }  // written so far (the next VTU's number)
   double seconds() const { return seconds_; }  // wall time spent writing frames

@@ -50,6 +50,11 @@ class HazardMaps {
   std::map<std::string, double> write(const std::filesystem::path& dir) const;
   std::map<std::string, double> summary() const;
 
+  // What the maps hold so far, as bytes for a checkpoint, and taken back from them on a restart
+  // (throws std::runtime_error for bytes of another grid).
+  std::string state() const;
+  void restore(const std::string& bytes);
+
   // The flow depth on the grid for the particles `p` (row by row, as Raster::z), summed over the ranks.
   std::vector<double> depth(const Particles<3>& p, const ProfileReduce& reduce = {}) const;
 

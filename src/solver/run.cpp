@@ -97,6 +97,7 @@ Checkpoint<Dim> checkpoint_of(const Solver<Dim>& solver, const Particles<Dim>& a
   ck.pvd_frames = output.pvd().frames();
   ck.diagnostics_csv = output.diagnostics_csv();
   ck.shear_csv = output.shear_csv();
+  ck.hazard_maps = output.hazard_state();
   ck.particles = all;
   return ck;
 }

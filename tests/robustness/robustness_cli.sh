@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Interrupted runs, restarts, blow-ups and output faults as the user meets them (issue 5):
 # a run stopped by SIGINT and restarted equals the uninterrupted one frame by frame; a second
-# signal exits at once leaving every finished frame intact; SIGTERM; a damaged checkpoint is
+# signal exits at once leaving every finished frame intact; SIGTERM; a DEM run's hazard maps
+# continue across a restart; a damaged checkpoint is
 # refused and the older one used; unwritable and full output folders give one clear line.
 set -u
 gransph=$1
@@ -86,6 +87,32 @@ expect "no usable checkpoint" 2 "cannot restart: no usable checkpoint: .*checkpo
 expect "restart with another case" 2 "written for a different case" -- run --restart "$work/full" --set material.friction_angle=25 --set case.end_time=0.1
 expect "restart of nothing" 2 "cannot restart: .*/nowhere is not a folder" -- run --restart "$work/nowhere"
 expect "restart and --overwrite" 2 "give one" -- run --restart "$work/full" --overwrite
+
+# On a DEM the hazard maps are part of the checkpoint: a run interrupted after two frames and
+# restarted gives the uninterrupted run's frames, maps (byte for byte) and hazard figures.
+dem_case=$src/cases/terrain/jacksboro_landslide.toml
+if [ -f "$src/cases/terrain/jacksboro_dem.tif" ]; then
+  dem=(--threads 1 --quiet --set numerics.particle_spacing=5 --set case.end_time=2 --set case.output_interval=0.5)
+  expect "uninterrupted DEM run" 0 "" -- "$gransph" run "$dem_case" --out "$work/dem_full" "${dem[@]}"
+  "$gransph" run "$dem_case" --out "$work/dem_int" "${dem[@]}" > "$work/dem_int.log" 2>&1 &
+  pid=$! waited=0
+  while [ ! -e "$work/dem_int/frames/jacksboro_landslide_000002.vtu" ] && kill -0 "$pid" 2>/dev/null; do
+    sleep 0.02; waited=$((waited + 1)); [ "$waited" -gt 3000 ] && break
+  done
+  kill -s INT "$pid" 2>/dev/null; wait "$pid"; rc=$?
+  [ "$rc" -eq 130 ] && pass || fail "DEM run: SIGINT exit $rc"
+  expect "DEM restart" 0 "" -- "$gransph" run "$dem_case" --restart "$work/dem_int" "${dem[@]}"
+  ok=1
+  for f in diagnostics.csv maps/max_flow_height.tif maps/max_speed.tif maps/deposit_depth.tif maps/arrival_time.tif \
+           $(cd "$work/dem_full" && ls frames/*.vtu); do
+    cmp -s "$work/dem_full/$f" "$work/dem_int/$f" || { ok=0; echo "  differs: $f"; }
+  done
+  python3 -c 'import json, sys; a, b = (json.load(open(f))["hazard_maps"] for f in sys.argv[1:]); sys.exit(a != b)' \
+    "$work/dem_full/run.json" "$work/dem_int/run.json" || { ok=0; echo "  differs: run.json hazard_maps"; }
+  [ $ok -eq 1 ] && pass || fail "the restarted DEM run differs from the uninterrupted one"
+else
+  fail "cases/terrain/jacksboro_dem.tif is missing: scripts/setup.sh makes it"
+fi
 
 # Blow-ups: exit 3, the quantity, particle, time and cause; the last good frame and a checkpoint kept.
 expect "unstable case" 3 "simulation failed: at t = .* s \(step [0-9]+\): the time step collapsed .* particle [0-9]+ has acceleration .*likely cause: .*kept: the last good frame frames/small_collapse_000000.vtu .*checkpoint_A.bin" -- \
