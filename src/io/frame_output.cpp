@@ -60,11 +60,11 @@ void FrameOutput<Dim>::start_hazard_maps(const Case& c, const Particles<Dim>& ow
 }
 
 template <int Dim>
-HazardMaps::Travel FrameOutput<Dim>::sample_hazard_maps(const Particles<Dim>& owned, double time, const BulkExtent& bulk,
-                                                        const ProfileReduce& reduce) {
+std::optional<HazardMaps::Travel> FrameOutput<Dim>::sample_hazard_maps(const Particles<Dim>& owned, double time,
+                                                                       const BulkExtent& bulk, const ProfileReduce& reduce) {
   if constexpr (Dim == 3)
     if (hazard_) return hazard_->sample(owned, time, bulk.begin, bulk.end, reduce);
-  return {};
+  return std::nullopt;
 }
 
 template <int Dim>

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -37,8 +38,9 @@ class FrameOutput {
   // On several ranks, on a DEM: the hazard maps from every rank's share of the initial particles,
   // and each frame's sample of them (every rank calls both, with the reductions over the ranks).
   void start_hazard_maps(const Case& c, const Particles<Dim>& owned, const ProfileReduce& reduce);
-  HazardMaps::Travel sample_hazard_maps(const Particles<Dim>& owned, double time, const BulkExtent& bulk,
-                                        const ProfileReduce& reduce);
+  // (the travel from the release's crown on a DEM; nothing otherwise)
+  std::optional<HazardMaps::Travel> sample_hazard_maps(const Particles<Dim>& owned, double time, const BulkExtent& bulk,
+                                                       const ProfileReduce& reduce);
 
   // Continues the frames, the tables and the hazard maps of a checkpoint.
   void continue_from(const Checkpoint<Dim>& ck);

@@ -39,7 +39,7 @@ double write_frame_over_ranks(const Communicator& comm, const Solver<Dim>& solve
   on_all_ranks(comm, [&] { output.write_piece(owned, solver.time(), comm.rank()); });
   const BulkExtent bulk = bulk_over_ranks(comm, output, owned);
   // On a DEM: the travel from the release's crown, and the hazard maps' sample (io/hazard_maps.hpp).
-  const HazardMaps::Travel travel = output.sample_hazard_maps(owned, solver.time(), bulk, profile_reduce(comm));
+  const std::optional<HazardMaps::Travel> travel = output.sample_hazard_maps(owned, solver.time(), bulk, profile_reduce(comm));
   FramePartial part = output.partial(owned, bulk);
   enum class Max { speed2, bulk_speed2, height, minus_density_ratio_min, density_ratio_max, count };
   Named<Max> maxima;
@@ -75,7 +75,7 @@ double write_frame_over_ranks(const Communicator& comm, const Solver<Dim>& solve
       time_step.density_ratio_max = std::max(time_step.density_ratio_max, maxima[Max::density_ratio_max]);
     }
     FrameDiagnostics d = output.diagnostics(all, bulk, solver.time());
-    d.horizontal_travel = travel.horizontal, d.travel_angle = travel.angle;
+    if (travel) d.horizontal_travel = travel->horizontal, d.travel_angle = travel->angle;
     bulk_max_speed = output.write_measured(d, comm.size()).bulk_max_speed;
   });
   comm.broadcast(bulk_max_speed);
