@@ -2,6 +2,8 @@
 // points, every point array and every field-data value equal bit for bit, the particles matched by
 // (kind, id) whatever their order in the files (a .pvtu's pieces come rank by rank). Exit 0: the
 // same; 1: they differ (the first difference on stderr); 2: a file cannot be read.
+// Arrays of strings (a DEM run's field data crs_wkt, crs_name, axes) compare as strings: they are
+// vtkStringArrays, not vtkDataArrays (taking them for vtkDataArrays was issue 28's segfault).
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -9,10 +11,12 @@
 #include <string>
 #include <vector>
 
+#include <vtkAbstractArray.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLPUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridReader.h>
@@ -53,6 +57,69 @@ int differ(const std::string& what) {
   return 1;
 }
 
+std::string name_of(vtkAbstractArray* x) { return x->GetName() ? x->GetName() : "(unnamed)"; }
+
+// "": x's tuple ia equals y's tuple ib (numbers bit for bit, strings character for character);
+// else what differs.
+std::string tuple_differs(vtkAbstractArray* x, vtkAbstractArray* y, vtkIdType ia, vtkIdType ib) {
+  auto* dx = vtkDataArray::SafeDownCast(x);
+  auto* dy = vtkDataArray::SafeDownCast(y);
+  auto* sx = vtkStringArray::SafeDownCast(x);
+  auto* sy = vtkStringArray::SafeDownCast(y);
+  const int nc = x->GetNumberOfComponents();
+  for (int c = 0; c < nc; ++c) {
+    const vtkIdType i = ia * nc + c, j = ib * nc + c;
+    if (dx && dy ? !same_bits(dx->GetComponent(ia, c), dy->GetComponent(ib, c))
+        : sx && sy ? sx->GetValue(i) != sy->GetValue(j)
+                   : x->GetVariantValue(i) != y->GetVariantValue(j))
+      return "differs";
+  }
+  return "";
+}
+
+// "": the arrays are of one kind, type and shape (of n tuples at least); else what is wrong.
+std::string shape_differs(vtkAbstractArray* x, vtkAbstractArray* y, vtkIdType n) {
+  if (!y) return "not in both";
+  if (y->GetDataType() != x->GetDataType() || y->GetNumberOfComponents() != x->GetNumberOfComponents())
+    return std::string("of another type (") + x->GetDataTypeAsString() + " x " + std::to_string(x->GetNumberOfComponents()) +
+           " against " + y->GetDataTypeAsString() + " x " + std::to_string(y->GetNumberOfComponents()) + ")";
+  if (x->GetNumberOfTuples() < n || y->GetNumberOfTuples() < n) return "too short";
+  return "";
+}
+
+// The point arrays, particle by particle in (kind, id) order.
+int compare_points(vtkPointData* da, vtkPointData* db, const std::vector<vtkIdType>& ia, const std::vector<vtkIdType>& ib) {
+  if (da->GetNumberOfArrays() != db->GetNumberOfArrays() || da->GetNumberOfArrays() == 0)
+    return differ(std::to_string(da->GetNumberOfArrays()) + " point arrays against " +
+                  std::to_string(db->GetNumberOfArrays()));
+  const vtkIdType n = static_cast<vtkIdType>(ia.size());
+  for (int k = 0; k < da->GetNumberOfArrays(); ++k) {
+    vtkAbstractArray* x = da->GetAbstractArray(k);
+    vtkAbstractArray* y = db->GetAbstractArray(x->GetName());
+    if (const std::string why = shape_differs(x, y, n); !why.empty())
+      return differ("point array " + name_of(x) + ": " + why);
+    for (vtkIdType i = 0; i < n; ++i)
+      if (!tuple_differs(x, y, ia[i], ib[i]).empty())
+        return differ("point array " + name_of(x) + " differs at particle " + std::to_string(i) + " (by kind and id)");
+  }
+  return 0;
+}
+
+// The field data: every array's first tuple (a .pvtu's merged pieces may repeat it).
+int compare_field_data(vtkFieldData* fa, vtkFieldData* fb) {
+  if (fa->GetNumberOfArrays() != fb->GetNumberOfArrays() || fa->GetNumberOfArrays() == 0)
+    return differ(std::to_string(fa->GetNumberOfArrays()) + " field-data arrays against " +
+                  std::to_string(fb->GetNumberOfArrays()));
+  for (int k = 0; k < fa->GetNumberOfArrays(); ++k) {
+    vtkAbstractArray* x = fa->GetAbstractArray(k);
+    vtkAbstractArray* y = fb->GetAbstractArray(x->GetName());
+    std::string why = shape_differs(x, y, 1);
+    if (why.empty()) why = tuple_differs(x, y, 0, 0);
+    if (!why.empty()) return differ("field data " + name_of(x) + ": " + why);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,32 +144,6 @@ int main(int argc, char** argv) {
     for (int c = 0; c < 3; ++c)
       if (!same_bits(pa[c], pb[c])) return differ("point " + std::to_string(i) + " (by kind and id) differs");
   }
-  vtkPointData* da = a->GetPointData();
-  vtkPointData* db = b->GetPointData();
-  if (da->GetNumberOfArrays() != db->GetNumberOfArrays() || da->GetNumberOfArrays() == 0)
-    return differ(std::to_string(da->GetNumberOfArrays()) + " point arrays against " +
-                  std::to_string(db->GetNumberOfArrays()));
-  for (int k = 0; k < da->GetNumberOfArrays(); ++k) {
-    vtkDataArray* x = da->GetArray(k);
-    vtkDataArray* y = db->GetArray(x->GetName());
-    if (!y || y->GetNumberOfComponents() != x->GetNumberOfComponents() || y->GetDataType() != x->GetDataType())
-      return differ(std::string("point array ") + x->GetName() + ": not in both, or of another type");
-    for (vtkIdType i = 0; i < n; ++i)
-      for (int c = 0; c < x->GetNumberOfComponents(); ++c)
-        if (!same_bits(x->GetComponent(ia[i], c), y->GetComponent(ib[i], c)))
-          return differ(std::string("point array ") + x->GetName() + " differs at particle " + std::to_string(i));
-  }
-  vtkFieldData* fa = a->GetFieldData();
-  vtkFieldData* fb = b->GetFieldData();
-  if (fa->GetNumberOfArrays() != fb->GetNumberOfArrays() || fa->GetNumberOfArrays() == 0)
-    return differ(std::to_string(fa->GetNumberOfArrays()) + " field-data arrays against " +
-                  std::to_string(fb->GetNumberOfArrays()));
-  for (int k = 0; k < fa->GetNumberOfArrays(); ++k) {
-    vtkDataArray* x = fa->GetArray(k);
-    vtkDataArray* y = fb->GetArray(x->GetName());
-    if (!x || !y || x->GetNumberOfTuples() < 1 || y->GetNumberOfTuples() < 1 ||
-        !same_bits(x->GetComponent(0, 0), y->GetComponent(0, 0)))
-      return differ(std::string("field data ") + (x ? x->GetName() : "?") + " differs");
-  }
-  return 0;
+  if (const int rc = compare_points(a->GetPointData(), b->GetPointData(), ia, ib)) return rc;
+  return compare_field_data(a->GetFieldData(), b->GetFieldData());
 }
