@@ -23,7 +23,7 @@ void add_report_options(CLI::App& cmd, analysis::ReportOptions& o);
 #ifdef GRANSPH_HAVE_RENDER
 // `gransph render`: positional OUTDIR, --field (the fields of gransph/render/fields.hpp, or all),
 // --size WxH, --range MIN:MAX, --log, --every N, --mp4, --clip AXIS=VALUE, --slip, --outline,
-// --beside OUTDIR2.
+// --beside OUTDIR2, or --map MAP (the hazard maps, repeatable) with --dem FILE.
 void add_render_options(CLI::App& cmd, render::Options& opts);
 
 // `gransph report`'s charts drawn by the renderer (render::ChartWriter), then the report.

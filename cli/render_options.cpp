@@ -112,6 +112,38 @@ void add_clip_option(CLI::App& cmd, render::Options& opts) {
       ->type_name("AXIS=VALUE");
 }
 
+// --map (the hazard maps, from the renderer's table) and --dem; the frames' flags do not go with them.
+void add_map_options(CLI::App& cmd, render::Options& opts) {
+  std::vector<std::string> all_maps, choices;
+  std::string help;
+  const auto& table = render::hazard_maps();
+  for (size_t k = 0; k < table.size(); ++k) {
+    all_maps.push_back(table[k].name);
+    help += (k == 0 ? "" : k + 1 == table.size() ? " or " : ", ") + std::string(table[k].help);
+  }
+  choices = all_maps;
+  choices.push_back("all");
+  CLI::Option* map = cmd.add_option_function<std::vector<std::string>>(
+                            "--map",
+                            [&opts, all_maps](const std::vector<std::string>& asked) {
+                              for (const auto& m : asked)
+                                for (const auto& a : m == "all" ? all_maps : std::vector<std::string>{m})
+                                  if (std::find(opts.maps.begin(), opts.maps.end(), a) == opts.maps.end())
+                                    opts.maps.push_back(a);
+                            },
+                            "3D runs on a DEM: draw the hazard map OUTDIR/maps/MAP.tif over the DEM's hillshade "
+                            "(into OUTDIR/png/maps/<case>_MAP.png) instead of the frames: " + help +
+                                ", or all (repeatable)")
+                        ->check(CLI::IsMember(choices))
+                        ->type_name("MAP");
+  for (const char* frames_only : {"--field", "--log", "--every", "--clip", "--slip", "--outline", "--beside", "--mp4"})
+    map->excludes(frames_only);
+  cmd.add_option("--dem", opts.dem, "With --map: the DEM the run stood on (default run.json's georeferencing.dem_file)")
+      ->check(CLI::ExistingFile)
+      ->needs(map)
+      ->type_name("FILE");
+}
+
 }  // namespace
 
 void add_render_options(CLI::App& cmd, render::Options& opts) {
@@ -144,6 +176,8 @@ void add_render_options(CLI::App& cmd, render::Options& opts) {
 
   cmd.add_flag("--mp4", opts.mp4,
                "Also join each field's PNGs into OUTDIR/png/<case>_<field>.mp4 (needs ffmpeg on PATH)");
+
+  add_map_options(cmd, opts);
 }
 
 }  // namespace gransph::cli

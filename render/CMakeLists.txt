@@ -20,13 +20,18 @@ add_library(gransph_render STATIC
   src/draw_data.cpp
   src/ffmpeg.cpp
   src/fields.cpp
+  src/hillshade.cpp
   src/image_check.cpp
+  src/map_cells.cpp
+  src/map_input.cpp
+  src/map_picture.cpp
   src/outline.cpp
   src/osmesa_context.cpp
   src/png_file.cpp
   src/render.cpp
   src/scene.cpp
   src/scene_impl.cpp
+  src/scene_map.cpp
   src/scene_overlays.cpp
   src/series.cpp
   src/slip_lines.cpp

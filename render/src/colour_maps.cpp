@@ -10,7 +10,8 @@ namespace {
 
 using Anchors = std::array<unsigned, 9>;  // 0xRRGGBB at t = 0, 1/8, ..., 1
 
-// Nine equally spaced samples of matplotlib's viridis, plasma, inferno, magma and cividis (CC0);
+// Nine equally spaced samples of matplotlib's viridis, plasma, inferno, magma and cividis (CC0)
+// (YlOrRd: its nine classes);
 // interpolated in CIELAB, which keeps the maps' perceptual uniformity between samples.
 constexpr Anchors viridis = {0x440154, 0x472D7B, 0x3B528B, 0x2C728E, 0x21908C,
                              0x27AD81, 0x5DC863, 0xAADC32, 0xFDE725};
@@ -20,6 +21,9 @@ constexpr Anchors inferno = {0x000004, 0x1F0C48, 0x550F6D, 0x88226A, 0xBA3655,
                              0xE35933, 0xF98E09, 0xF8C932, 0xFCFFA4};
 constexpr Anchors magma = {0x000004, 0x1C1044, 0x4F127B, 0x812581, 0xB5367A,
                            0xE55064, 0xFB8761, 0xFEC287, 0xFCFDBF};
+// ColorBrewer's 9-class YlOrRd (Apache 2.0; Cynthia Brewer): light to dark, read on a grey hillshade.
+constexpr Anchors ylorrd = {0xFFFFCC, 0xFFEDA0, 0xFED976, 0xFEB24C, 0xFD8D3C,
+                            0xFC4E2A, 0xE31A1C, 0xBD0026, 0x800026};
 constexpr Anchors cividis = {0x00224E, 0x123570, 0x3B496C, 0x575D6D, 0x707173,
                              0x8A8678, 0xA59C74, 0xC3B369, 0xFEE838};
 
@@ -30,6 +34,7 @@ const Anchors& anchors_of(ColourMap map) {
     case ColourMap::inferno: return inferno;
     case ColourMap::magma: return magma;
     case ColourMap::cividis: return cividis;
+    case ColourMap::ylorrd: return ylorrd;
   }
   return viridis;
 }

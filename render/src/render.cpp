@@ -5,6 +5,7 @@
 #include "ffmpeg.hpp"
 #include "gransph/render/fields.hpp"
 #include "image_check.hpp"
+#include "map_picture.hpp"
 #include "outline.hpp"
 #include "png_file.hpp"
 #include "scene.hpp"
@@ -267,9 +268,27 @@ void write_mp4s(const Runs& r, const std::vector<FieldStyle>& styles, const Pict
   }
 }
 
+// --map: the hazard maps only; the frames' options do not apply.
+int run_maps(const Options& o) {
+  for (const auto& m : o.maps) hazard_map(m);
+  if (o.width < 64 || o.height < 64 || o.width > 8192 || o.height > 8192)
+    throw std::runtime_error(fmt::format("picture size {}x{} is outside 64x64 .. 8192x8192", o.width, o.height));
+  if (o.range && !(o.range->first < o.range->second))
+    throw std::runtime_error(fmt::format("--range {}:{}: MIN must be below MAX", o.range->first, o.range->second));
+  for (const auto& [flag, asked] : {std::pair<const char*, bool>{"--slip", o.slip}, {"--outline", o.outline},
+                                    {"--beside", !o.beside.empty()}, {"--clip", o.clip.has_value()},
+                                    {"--mp4", o.mp4}, {"--log", o.log}, {"--every", o.every != 1}})
+    if (asked)
+      throw std::runtime_error(fmt::format("{} is for the frames' pictures, --map draws the hazard maps: "
+                                           "render them apart", flag));
+  render_maps(o);
+  return 0;
+}
+
 }  // namespace
 
 int run(const Options& opts) {
+  if (!opts.maps.empty()) return run_maps(opts);
   validate(opts);
   const std::function<void(const std::string&)> say = [&](const std::string& line) {
     if (!opts.quiet) std::fprintf(stdout, "%s\n", line.c_str()), std::fflush(stdout);

@@ -94,6 +94,15 @@ class Scene {
   // horizontal) for a frame inclined `degrees`, captioned `caption`, in the colour-bar band:
   // bottom right (the last panel's), or left of the colour bar (other panels').
   void set_bed_frame(double degrees, const std::string& caption, int panel = 0);
+  // 2D scenes: a second, smaller line under the title.
+  void set_caption(const std::string& caption);
+  // Hazard-map pictures (scene_map.cpp), one-panel 2D scenes whose world is the map's metres from
+  // its south-west corner: `cells` (RGB, one texel per cell, row 0 the southern) drawn cell by cell
+  // (no interpolation) with its corner at the origin; the release polygon (same coordinates) as a
+  // solid line; a north arrow bottom right (the maps are north-up: bed/raster.hpp refuses others).
+  void set_map_image(vtkImageData* cells, double cell_x, double cell_y);
+  void set_release(const std::vector<std::array<double, 2>>& polygon);
+  void set_north_arrow();
   // Side-by-side scenes: the line naming the run over `panel`.
   void set_panel_label(const std::string& label, int panel);
   // Draws field `field` (index into the constructor's list) with the given title line and

@@ -19,6 +19,7 @@
 #include <vtkCamera.h>
 #include <vtkFloatArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkImageActor.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -129,6 +130,13 @@ struct Scene::Impl {
   vtkNew<vtkPolyData> scale_bar;  // 2D and --clip: a bar of a round length in metres, in pixels
   vtkNew<vtkActor2D> scale_bar_actor;
   vtkNew<vtkTextActor> scale_bar_text;
+  // Hazard-map pictures (scene_map.cpp): the map over the hillshade, the release, a north arrow.
+  vtkNew<vtkImageActor> map_image;
+  vtkNew<vtkPolyData> release;
+  vtkNew<vtkActor> release_actor;
+  vtkNew<vtkPolyData> north;
+  vtkNew<vtkActor2D> north_actor;
+  vtkNew<vtkTextActor> north_text;
 
   // 3D scenes only.
   bool three_d = false;

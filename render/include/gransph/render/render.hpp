@@ -14,6 +14,8 @@
 //         time), at one scale under one colour bar, in OUTDIR/png/<field>_beside_<run2>/
 //         (<run2> = OUTDIR2's folder name), named <case>_<field>_beside_<run2>_NNNNNN.png.
 //         2D pictures carry a scale bar in metres and the bed's frame (s along, n normal).
+//         --map NAME (3D runs on a DEM): the hazard map OUTDIR/maps/NAME.tif over the DEM's
+//         hillshade instead of the frames, in OUTDIR/png/maps/<case>_NAME.png (render/README.md).
 #pragma once
 
 #include <optional>
@@ -42,6 +44,8 @@ struct Options {
   bool slip = false;                    // --slip: the slip surfaces (OUTDIR/<case>_slip.pvd) over the particles (2D)
   bool outline = false;                 // --outline: the initial column's outline, dashed (2D)
   std::string beside;                   // --beside OUTDIR2: a second run drawn to the right (2D)
+  std::vector<std::string> maps;        // --map: hazard maps (fields.hpp's hazard_maps()) instead of the frames
+  std::string dem;                      // --dem FILE: the DEM under the maps (default: run.json's)
   bool quiet = false;
 };
 
