@@ -19,7 +19,6 @@
 #include <vtkCamera.h>
 #include <vtkFloatArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkImageActor.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -131,7 +130,7 @@ struct Scene::Impl {
   vtkNew<vtkActor2D> scale_bar_actor;
   vtkNew<vtkTextActor> scale_bar_text;
   // Hazard-map pictures (scene_map.cpp): the map over the hillshade, the release, a north arrow.
-  vtkNew<vtkImageActor> map_image;
+  vtkNew<vtkActor> map_image;  // a textured rectangle: each texel one cell, the outer ones whole
   vtkNew<vtkPolyData> release;
   vtkNew<vtkActor> release_actor;
   vtkNew<vtkPolyData> north;

@@ -2,8 +2,7 @@
 #include "map_picture.hpp"
 #include "scene_impl.hpp"
 
-#include <vtkImageMapper3D.h>
-#include <vtkImageProperty.h>
+#include <vtkTexture.h>
 
 #include <algorithm>
 
@@ -17,12 +16,37 @@ void Scene::set_caption(const std::string& caption) {
 
 void Scene::set_map_image(vtkImageData* cells, double cell_x, double cell_y) {
   Impl& s = *impl_;
-  // A texel per cell, centred on the cell's centre.
-  cells->SetSpacing(cell_x, cell_y, 1);
-  cells->SetOrigin(0.5 * cell_x, 0.5 * cell_y, 0);
-  s.map_image->GetMapper()->SetInputData(cells);
-  s.map_image->InterpolateOff();
-  s.map_image->GetProperty()->SetInterpolationTypeToNearest();
+  // A rectangle over the cells' whole extent with the picture as its texture, sampled at the
+  // nearest texel: each cell a flat square (a vtkImageActor would end at the outer cells' centres).
+  int dims[3];
+  cells->GetDimensions(dims);
+  const double e = dims[0] * cell_x, n = dims[1] * cell_y;
+  vtkNew<vtkPoints> pts;
+  vtkNew<vtkFloatArray> uv;
+  uv->SetNumberOfComponents(2);
+  for (const auto& [x, y] : {std::array<double, 2>{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
+    pts->InsertNextPoint(x * e, y * n, 0);
+    uv->InsertNextTuple2(x, y);
+  }
+  vtkNew<vtkCellArray> quad;
+  const vtkIdType ids[4] = {0, 1, 2, 3};
+  quad->InsertNextCell(4, ids);
+  vtkNew<vtkPolyData> rect;
+  rect->SetPoints(pts);
+  rect->SetPolys(quad);
+  rect->GetPointData()->SetTCoords(uv);
+  vtkNew<vtkTexture> texture;
+  texture->SetInputData(cells);
+  texture->InterpolateOff();
+  texture->MipmapOff();
+  texture->SetColorModeToDirectScalars();
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(rect);
+  mapper->ScalarVisibilityOff();
+  s.map_image->SetMapper(mapper);
+  s.map_image->SetTexture(texture);
+  s.map_image->GetProperty()->SetColor(1, 1, 1);
+  flat_colours(s.map_image);
   if (!s.main().renderer->HasViewProp(s.map_image)) s.main().renderer->AddActor(s.map_image);
 }
 

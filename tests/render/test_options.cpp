@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <fstream>
+
 using namespace gransph::render;
 using namespace gransph::render::testing;
 
@@ -69,4 +71,22 @@ TEST_CASE("bad render flags are refused with a clear message", "[render][options
   o.log = true;
   o.range = std::make_pair(0.0, 1.0);
   CHECK_THROWS_WITH(run(o), Catch::Contains("MIN > 0"));
+}
+
+TEST_CASE("the map flags (--map, --dem) parse, and refuse the frames' flags", "[render][options][maps]") {
+  TempDir tmp;
+  const std::string dir = tmp.path.string();
+  const std::string dem = (tmp.path / "dem.tif").string();
+  std::ofstream(dem) << "x";
+  CHECK(parse({dir}).maps.empty());
+  const Options o = parse({dir, "--map", "deposit_depth", "--dem", dem, "--size", "900x500", "--range", "0:2.5"});
+  CHECK(o.maps == std::vector<std::string>{"deposit_depth"});
+  CHECK(o.dem == dem);
+  CHECK(parse({dir, "--map", "all"}).maps ==
+        std::vector<std::string>{"max_flow_height", "max_speed", "deposit_depth", "arrival_time"});
+  CHECK_THROWS_AS(parse({dir, "--map", "depth"}), CLI::ValidationError);
+  CHECK_THROWS_AS(parse({dir, "--map", "deposit_depth", "--field", "speed"}), CLI::ExcludesError);
+  CHECK_THROWS_AS(parse({dir, "--map", "deposit_depth", "--slip"}), CLI::ExcludesError);
+  CHECK_THROWS_AS(parse({dir, "--dem", dem}), CLI::RequiresError);
+  CHECK_THROWS_AS(parse({dir, "--map", "deposit_depth", "--dem", dir + "/nope.tif"}), CLI::ValidationError);
 }
