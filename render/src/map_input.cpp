@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 
@@ -12,7 +13,8 @@ namespace gransph::render {
 namespace {
 
 // The DEM the run stood on: --dem, else run.json's dem_file where it can be found.
-fs::path find_dem(const fs::path& rj, const nlohmann::json& j, const std::string& dem_override) {
+fs::path find_dem(const fs::path& out_dir, const nlohmann::json& j, const std::string& dem_override) {
+  const fs::path rj = out_dir / "run.json";
   if (!dem_override.empty()) {
     std::error_code ec;
     if (!fs::is_regular_file(dem_override, ec))
@@ -28,18 +30,21 @@ fs::path find_dem(const fs::path& rj, const nlohmann::json& j, const std::string
   if (given.is_absolute()) {
     tried.push_back(given);
   } else {
-    // The loader reads it relative to the case file's folder; the case file is as given on the
-    // command line (relative to where the run was started, which run.json does not say).
-    const fs::path case_file = j.value("case_file", std::string());
-    if (!case_file.empty()) tried.push_back(case_file.parent_path() / given);
-    tried.push_back(given);
+    // The loader reads it relative to the case file's folder, and the case file is as it was given
+    // on the command line: relative to where the run was started, which run.json does not say —
+    // here, or where the output folder is (`--out RUN` started beside it).
+    const fs::path case_dir = fs::path(j.value("case_file", std::string())).parent_path();
+    for (const fs::path& start : {fs::path(), out_dir.parent_path()}) {
+      const fs::path f = fs::absolute(start / case_dir / given).lexically_normal();
+      if (std::find(tried.begin(), tried.end(), f) == tried.end()) tried.push_back(f);
+    }
   }
   for (const fs::path& f : tried) {
     std::error_code ec;
     if (fs::is_regular_file(f, ec)) return f;
   }
   std::string where;
-  for (const fs::path& f : tried) where += (where.empty() ? "" : " nor ") + fs::absolute(f).string();
+  for (const fs::path& f : tried) where += (where.empty() ? "" : " nor ") + f.string();
   throw std::runtime_error(fmt::format("{}: the DEM georeferencing.dem_file = \"{}\" is not at {}; pass the DEM "
                                        "the run stood on with --dem FILE", rj.string(), given.string(), where));
 }
@@ -64,7 +69,7 @@ RunMaps read_run_maps(const fs::path& out_dir, const std::string& dem_override) 
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(fmt::format("{}: not a run record gransph can read ({})", rj.string(), e.what()));
   }
-  r.dem_file = find_dem(rj, j, dem_override);
+  r.dem_file = find_dem(out_dir, j, dem_override);
   return r;
 }
 

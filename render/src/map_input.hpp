@@ -33,8 +33,8 @@ struct RunMaps {
 };
 
 // Reads OUTDIR/run.json and finds the DEM: `dem_override` (--dem) if given, else
-// georeferencing.dem_file — as it is when absolute, else beside the case file (run.json's
-// case_file), else as given. Throws std::runtime_error naming the file and what to do: no run.json,
+// georeferencing.dem_file — as it is when absolute, else in the case file's folder (run.json's
+// case_file, as given to `gransph run`) from here or from the output folder's parent. Throws std::runtime_error naming the file and what to do: no run.json,
 // a run without a DEM (no georeferencing), a DEM that is not there.
 RunMaps read_run_maps(const std::filesystem::path& out_dir, const std::string& dem_override);
 
