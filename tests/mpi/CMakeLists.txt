@@ -23,7 +23,9 @@ add_test(NAME mpi_faults
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh $<TARGET_FILE:gransph> ${PROJECT_SOURCE_DIR}
                  ${MPIEXEC_EXECUTABLE})
 set_tests_properties(mpi_faults PROPERTIES LABELS "mpi;mpi_faults" TIMEOUT 300)
-# frame_compare itself on a 3D DEM run's frames (their field data hold strings; a few seconds).
+# frame_compare itself on a 3D DEM run's frames (their field data hold strings), serial and on 2
+# ranks (a few seconds).
 add_test(NAME frame_compare_dem
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/frame_compare_test.sh $<TARGET_FILE:gransph> $<TARGET_FILE:frame_compare>)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/frame_compare_test.sh $<TARGET_FILE:gransph> $<TARGET_FILE:frame_compare>
+                 ${MPIEXEC_EXECUTABLE})
 set_tests_properties(frame_compare_dem PROPERTIES LABELS "mpi" TIMEOUT 120)

@@ -2,11 +2,14 @@
 # frame_compare on a 3D DEM run's frames (issue 28: it segfaulted on their field data's strings,
 # crs_wkt, crs_name and axes): a frame and its copy, and the same run again, are the same (exit 0);
 # the run on the same DEM with a CRS (a .prj beside it) differs in crs_wkt only, a later frame in
-# its points, a copy with an array renamed in that array: each exit 1, naming what differs.
-# Usage: frame_compare_test.sh GRANSPH FRAME_COMPARE
+# its points, a copy with an array renamed in that array: each exit 1, naming what differs. With
+# MPIEXEC: the run with the CRS on 2 ranks (.pvtu pieces, the strings in the pvtu's field data) is
+# the serial one.
+# Usage: frame_compare_test.sh GRANSPH FRAME_COMPARE [MPIEXEC]
 set -euo pipefail
 gransph=$1
 frame_compare=$2
+mpiexec=${3:-}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -67,4 +70,14 @@ differs "$frame" "$tmp/a/frames/dem_000002.vtu" "point 0 (by kind and id) differ
 python3 -c "import sys; d = open(sys.argv[1], 'rb').read(); open(sys.argv[2], 'wb').write(d.replace(b'Name=\"eta\"', b'Name=\"etb\"', 1))" \
   "$frame" "$tmp/renamed.vtu"
 differs "$frame" "$tmp/renamed.vtu" "point array eta: not in both"
+if [ -n "$mpiexec" ]; then  # the run with a CRS: non-empty strings in the pvtu
+  export HWLOC_COMPONENTS=-gl  # as mpi_test.sh
+  "$mpiexec" --oversubscribe --allow-run-as-root -n 2 "$gransph" run "$tmp/crs/dem.toml" --out "$tmp/ranks2" --threads 1 --quiet
+  for f in "$tmp"/c/frames/*.vtu; do
+    pvtu=$tmp/ranks2/frames/$(basename "$f" .vtu).pvtu
+    [ -f "$pvtu" ] || fail "the 2-rank run wrote no $(basename "$pvtu")"
+    same "$f" "$pvtu"
+  done
+  differs "$frame" "$tmp/ranks2/frames/dem_000001.pvtu" "field data crs_wkt: differs"
+fi
 echo "ok: frame_compare on 3D DEM frames (same, rerun the same; CRS, points and a renamed array told apart)"
