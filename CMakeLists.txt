@@ -33,7 +33,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(GDAL REQUIRED)  # DEMs in (bed.surface_file) and hazard maps out, as GeoTIFF
 # One find_package for VTK with every component any target uses (the renderer's components bring
 # imported dependencies — X11, GLEW, Freetype — that must be visible where VTK is found).
-set(GRANSPH_VTK_COMPONENTS CommonCore CommonDataModel IOXML IOXMLParser)
+set(GRANSPH_VTK_COMPONENTS CommonCore CommonDataModel FiltersCore IOXML IOXMLParser)
 if(GRANSPH_RENDER)
   list(APPEND GRANSPH_VTK_COMPONENTS CommonExecutionModel CommonMisc IOCore IOImage
        RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle

@@ -7,6 +7,8 @@ add_library(gransph_analysis STATIC
   pvd.cpp
   vtk_messages.cpp
   slip/grid.cpp
+  slip/volume.cpp
+  slip/band3d.cpp
   slip/files.cpp
   slip/extract.cpp
   report/context.cpp
@@ -22,4 +24,4 @@ add_library(gransph_analysis STATIC
 target_include_directories(gransph_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gransph_analysis
   PUBLIC gransph_solver gransph_reference gransph_atomic_file nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser)
+  PRIVATE fmt::fmt VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOXML VTK::IOXMLParser)

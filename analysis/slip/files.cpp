@@ -9,6 +9,7 @@
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkIdList.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
@@ -21,6 +22,44 @@
 namespace fs = std::filesystem;
 
 namespace gransph::analysis {
+namespace {
+
+// The field data (TimeValue, slip_threshold, dead_zone_displacement) and the file, written whole
+// or not at all: ASCII (2D, small, readable by anyone who opens it) or binary, zlib-compressed (3D).
+void write_vtp(const fs::path& file, vtkPolyData* data, const SlipFileInfo& info, bool ascii) {
+  for (const auto& [name, value] : {std::pair<const char*, double>{"TimeValue", info.time},
+                                    {"slip_threshold", info.threshold},
+                                    {"dead_zone_displacement", info.dead_zone_displacement}}) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfTuples(1);
+    a->SetValue(0, value);
+    data->GetFieldData()->AddArray(a);
+  }
+
+  const fs::path tmp = temporary_name(file);
+  VtkMessages messages;
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetInputData(data);
+  writer->SetFileName(tmp.c_str());
+  if (ascii) {
+    writer->SetDataModeToAscii();
+  } else {
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();
+    writer->SetCompressorTypeToZLib();
+  }
+  if (writer->Write() != 1 || writer->GetErrorCode() != 0) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    const std::string why = messages.first_error();
+    fail(file, "cannot write the VTP" + (why.empty() ? std::string() : " (" + why + ")"));
+  }
+  commit_file(tmp, file);
+}
+
+}  // namespace
+
 void write_slip_vtp(const fs::path& file, const std::vector<slip::Polyline>& lines, const SlipFileInfo& info) {
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
@@ -43,29 +82,37 @@ void write_slip_vtp(const fs::path& file, const std::vector<slip::Polyline>& lin
   data->GetCellData()->AddArray(kind);
   data->GetCellData()->AddArray(line_id);
   data->GetCellData()->SetActiveScalars("kind");
-  for (const auto& [name, value] : {std::pair<const char*, double>{"TimeValue", info.time},
-                                    {"slip_threshold", info.threshold},
-                                    {"dead_zone_displacement", info.dead_zone_displacement}}) {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->SetNumberOfTuples(1);
-    a->SetValue(0, value);
-    data->GetFieldData()->AddArray(a);
-  }
+  write_vtp(file, data, info, true);
+}
 
-  const fs::path tmp = temporary_name(file);
-  VtkMessages messages;
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetInputData(data);
-  writer->SetFileName(tmp.c_str());
-  writer->SetDataModeToAscii();  // small, and readable by anyone who opens it
-  if (writer->Write() != 1 || writer->GetErrorCode() != 0) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    const std::string why = messages.first_error();
-    fail(file, "cannot write the VTP" + (why.empty() ? std::string() : " (" + why + ")"));
+void write_slip_surface_vtp(const fs::path& file, const std::vector<SlipSurface>& surfaces, const SlipFileInfo& info) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> triangles;
+  vtkNew<vtkIntArray> kind;
+  kind->SetName("kind");
+  vtkNew<vtkIdList> ids;
+  for (const SlipSurface& s : surfaces) {
+    const vtkIdType first = points->GetNumberOfPoints();
+    for (vtkIdType q = 0; q < s.triangles->GetNumberOfPoints(); ++q) {
+      double x[3];
+      s.triangles->GetPoint(q, x);
+      const auto w = to_world(x[0], x[1], info.inclination);
+      points->InsertNextPoint(w[0], w[1], x[2]);
+    }
+    for (vtkIdType t = 0; t < s.triangles->GetNumberOfCells(); ++t) {
+      s.triangles->GetCellPoints(t, ids);
+      triangles->InsertNextCell(ids->GetNumberOfIds());
+      for (vtkIdType q = 0; q < ids->GetNumberOfIds(); ++q) triangles->InsertCellPoint(first + ids->GetId(q));
+      kind->InsertNextValue(static_cast<int>(s.kind));
+    }
   }
-  commit_file(tmp, file);
+  vtkNew<vtkPolyData> data;
+  data->SetPoints(points);
+  data->SetPolys(triangles);
+  data->GetCellData()->AddArray(kind);
+  data->GetCellData()->SetActiveScalars("kind");
+  write_vtp(file, data, info, false);
 }
 
 void write_slip_csv(const fs::path& file, const std::vector<slip::Polyline>& lines, double inclination) {

@@ -209,7 +209,7 @@ TEST_CASE("gransph slip writes VTPs VTK reads back, CSVs, their pvd and the onse
   for (const auto& e : fs::directory_iterator(tmp.path / "slip")) CHECK(e.path().string().find(".tmp") == std::string::npos);
 }
 
-TEST_CASE("gransph slip names the folder it cannot use, and refuses a 3D run", "[slip]") {
+TEST_CASE("gransph slip names the folder it cannot use, and takes a 3D run", "[slip]") {
   TempDir tmp;
   SlipOptions o;
   o.quiet = true;
@@ -219,7 +219,8 @@ TEST_CASE("gransph slip names the folder it cannot use, and refuses a 3D run", "
   o.out_dir = tmp.path.string();
   CHECK_THROWS_WITH(extract_slip_surfaces(o), Catch::Contains("no .pvd file"));
   synthetic::write_series(tmp.path, "box", {box3d()}, 0.05, dx);
-  CHECK_THROWS_WITH(extract_slip_surfaces(o), Catch::Contains("2D runs only"));
+  CHECK(extract_slip_surfaces(o).three_d);  // its surfaces: test_slip3d.cpp
+  CHECK(fs::exists(tmp.path / "slip/box_slip_000000.vtp"));
 }
 
 TEST_CASE("render --slip draws the slip surfaces over the particles", "[slip][render]") {
