@@ -12,7 +12,7 @@
 namespace gransph::cli {
 
 void add_slip_options(CLI::App& cmd, analysis::SlipOptions& opts) {
-  cmd.add_option("OUTDIR", opts.out_dir, "A 2D run's output folder (holds <case>.pvd and frames/)")->required();
+  cmd.add_option("OUTDIR", opts.out_dir, "A run's output folder, 2D or 3D (holds <case>.pvd and frames/)")->required();
   cmd.add_option("--threshold", opts.threshold,
                  "plastic-strain iso-value (default: the run's case.slip_threshold, else " +
                      fmt::format("{:g}", reference::default_slip_threshold) + ")")

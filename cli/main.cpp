@@ -62,7 +62,7 @@ void add_commands(CLI::App& app, Commands& c) {
   c.check->add_option("--set", c.sets, "override a case key: section.key=value (repeatable)");
   c.schema = app.add_subcommand("schema", "print every case-file key: type, unit, default, allowed values");
   c.schema->add_flag("--markdown", c.markdown, "as the Markdown tables of cases/README.md");
-  c.slip = app.add_subcommand("slip", "a 2D run's slip surfaces per frame (VTP, CSV, pvd) and the onset's failure plane (run.json)");
+  c.slip = app.add_subcommand("slip", "a run's slip surfaces per frame (VTP: lines in 2D, with a CSV; surfaces in 3D; pvd) and the onset's failure plane (run.json)");
   gransph::cli::add_slip_options(*c.slip, c.slip_opts);
 #ifdef GRANSPH_HAVE_RENDER
   c.render = app.add_subcommand("render", "render a run's frames to PNG sequences (off-screen, no X server)");
@@ -111,13 +111,9 @@ int check_case(const Commands& c) {
   return 0;
 }
 
-// After a completed run: its slip surfaces (the analysis library; 2D runs), and its pictures when asked.
+// After a completed run: its slip surfaces (the analysis library), and its pictures when asked.
 int finish_run(const gransph::Case& cs, const gransph::RunResult& r, const Commands& c, bool quiet) {
-  if (cs.slip_surfaces && cs.dimension == 3) {
-    if (!quiet)
-      std::cerr << "gransph: note: no slip surfaces: they are extracted from 2D runs only (case.slip_surfaces = "
-                   "false skips this note)\n";
-  } else if (cs.slip_surfaces) {
+  if (cs.slip_surfaces) {
     gransph::analysis::SlipOptions so;
     so.out_dir = r.out_dir.string();
     so.threshold = cs.slip_threshold;

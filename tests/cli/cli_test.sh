@@ -53,7 +53,7 @@ python3 -c 'import ast, sys; ast.parse(open(sys.argv[1], encoding="utf-8").read(
 grep -q '^NAME = "simple_shear"' "$pv" && grep -q "^SPACING = 0.002  #" "$pv" && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: $pv: name or spacing"; }
 ls -a "$work/run" "$work/run/frames" "$work/run/slip" 2>/dev/null | grep -q '\.tmp' && { fails=$((fails + 1)); echo "FAILED: temporary files left"; } || passes=$((passes + 1))
 
-# Slip surfaces: extracted at the end of a 2D run unless case.slip_surfaces = false; gransph slip
+# Slip surfaces: extracted at the end of a run unless case.slip_surfaces = false; gransph slip
 # names a folder it cannot use. Not in a build without the renderer's library (GRANSPH_RENDER=OFF,
 # the sanitizer build), which has no `gransph slip`.
 if "$gransph" --help 2>/dev/null | grep -q "^  slip "; then
@@ -72,6 +72,19 @@ if "$gransph" --help 2>/dev/null | grep -q "^  slip "; then
   expect "slip onset" 0 "onset: t = [0-9.]+ s \(frame [0-9]+\): failure plane at [0-9.]+ deg from the horizontal" -- \
     "$gransph" run "$src/cases/column_collapse_bui2008.toml" --out "$work/bui" --threads 1 \
     --set numerics.particle_spacing=0.004 --set case.end_time=0.08
+  # 3D: the channel's column at Δx = 1 cm, 8 particles across (2240 in all, ≈ 6 s to 0.1 s): its
+  # iso-surfaces beside the frames (VTP, no CSV) and the onset's plane in run.json. The walls are
+  # free-slip (plane strain), so the plane dips downslope: its dip direction within 5° of +x
+  # (0.03° measured), its dip from the horizontal the bed's 10° steeper than to the bed.
+  expect "slip 3D" 0 "onset: t = [0-9.]+ s \(frame [0-9]+\): failure plane at [0-9.]+ deg from the horizontal \([0-9.]+ to the bed\), dipping towards -?[0-9.]+ deg" -- \
+    "$gransph" run "$src/cases/channel_collapse_3d.toml" --out "$work/3d" --threads 2 \
+    --set numerics.particle_spacing=0.01 --set column.depth=0.08 --set case.end_time=0.1
+  [ -s "$work/3d/channel_collapse_3d_slip.pvd" ] && [ -s "$work/3d/slip/channel_collapse_3d_slip_000005.vtp" ] &&
+    [ ! -e "$work/3d/slip/channel_collapse_3d_slip_000005.csv" ] && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: 3D slip files"; }
+  python3 -c 'import json, sys
+o = json.load(open(sys.argv[1]))["slip_surface"]["onset"]
+sys.exit(0 if abs(o["dip_direction_deg"]) < 5 and abs(o["angle_deg"] - o["angle_to_bed_deg"] - 10) < 1 and o["points"] > 0 else 1)' \
+    "$work/3d/run.json" && passes=$((passes + 1)) || { fails=$((fails + 1)); echo "FAILED: 3D run.json slip_surface.onset"; }
 fi
 
 echo "cli: $passes passed, $fails failed"
