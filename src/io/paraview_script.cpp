@@ -96,13 +96,15 @@ walls.AmbientColor = walls.DiffuseColor = [0.6, 0.6, 0.6]
 if DIMENSION == 3:
     walls.Opacity = 0.15  # see the material through the side walls
 
-# The slip surfaces (2D, written at the end of the run): the plastic-strain iso-line red, the dead
+# The slip surfaces (written at the end of the run): the plastic-strain iso-line red, the dead
 # zone's boundary black; lifted one spacing towards the camera so that the discs do not hide them.
+# 3D: surfaces inside the mass, so the material is made see-through, the dead zone grey and
+# see-through too.
 slip_pvd = os.path.join(HERE, NAME + "_slip.pvd")
 if os.path.exists(slip_pvd):
     slip = PVDReader(registrationName=NAME + "_slip.pvd", FileName=slip_pvd)
     lifted = Transform(registrationName="slip lifted", Input=slip)
-    lifted.Transform.Translate = [0.0, 0.0, SPACING]
+    lifted.Transform.Translate = [0.0, 0.0, SPACING if DIMENSION == 2 else 0.0]
     for kind, colour, name in ((0, [0.85, 0.1, 0.1], "iso-line"), (1, [0.0, 0.0, 0.0], "dead zone")):
         line = Threshold(registrationName=name, Input=lifted)
         line.Scalars = ["CELLS", "kind"]
@@ -111,6 +113,11 @@ if os.path.exists(slip_pvd):
         d.ColorArrayName = ["CELLS", ""]
         d.AmbientColor = d.DiffuseColor = colour
         d.LineWidth = 3
+        if DIMENSION == 3 and kind == 1:
+            d.AmbientColor = d.DiffuseColor = [0.5, 0.5, 0.5]
+            d.Opacity = 0.25
+    if DIMENSION == 3:
+        discs.Opacity = 0.1
 
 clock = AnnotateTimeFilter(registrationName="time", Input=particles)
 clock.Format = NAME + "   t = {time:.3f} s"

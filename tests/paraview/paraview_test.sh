@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The ParaView script beside a run (OUTDIR/<case>_paraview.py) in pvpython: a small 2D collapse (with
 # its slip surfaces), the same on 2 MPI ranks (.pvtu frames) and a tiny 3D one. Each script, run from another folder, must exit 0 and save a
-# screenshot that is a picture (coloured discs; in 2D the red slip iso-line too).
+# screenshot that is a picture (coloured discs; the red slip iso-line, in 3D iso-surface, too).
 # pvpython: $GRANSPH_PVPYTHON, else PVDIR/pvpython (unpacked by scripts/fetch-pvpython.sh, which
 # scripts/test.sh runs), else pvpython on PATH; run by scripts/pvpython-offscreen.sh, which starts
 # an Xvfb when there is no DISPLAY (Debian's ParaView renders through X only). No pvpython or no X
@@ -50,9 +50,10 @@ run_and_view() {
 
 run_and_view collapse_2d arg -- "$src/tests/robustness/small_collapse.toml"
 run_and_view collapse_2d_mpi arg -- "$src/tests/robustness/small_collapse.toml"
-run_and_view collapse_3d env -- "$src/cases/channel_collapse_3d.toml" --set case.end_time=0.02 \
-  --set numerics.particle_spacing=0.01 --set column.width=0.08 --set column.height=0.06 --set column.depth=0.04 \
-  --set bed.length=0.3
+# 3D: long enough (0.1 s, ≈ 6 s) for the band to form: its red iso-surface shows through the
+# see-through material.
+run_and_view collapse_3d env -- "$src/cases/channel_collapse_3d.toml" --set case.end_time=0.1 \
+  --set numerics.particle_spacing=0.01 --set column.depth=0.08
 
 [ $fails -eq 0 ] && echo "paraview: the scripts ran and rendered" && exit 0
 exit 1
