@@ -18,7 +18,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -260,4 +262,39 @@ TEST_CASE("3D plane fit: parallel sheets about their own centroids; a bent ribbo
   const slip::PlaneFit across = slip::fit_plane(pts, nullptr, &faces);
   CHECK(std::abs(across.normal[2]) < 1e-9);
   CHECK(std::abs(across.normal[0]) == Approx(1).margin(1e-9));  // the chord's plane x = const
+}
+
+// The cost on a large frame (hidden: `gransph_render_tests "[cost]"`): a block of nx × ny × nz
+// particles (default 200 × 50 × 100 = 10⁶; GRANSPH_SLIP_COST_N = n gives 2n × n/2 × n) with the
+// step across the plane; the grid, the two iso-surfaces and the crossing band timed apart.
+TEST_CASE("3D slip surfaces: the cost of a frame of 10^6 particles", "[.][cost][slip][3d]") {
+  const char* env = std::getenv("GRANSPH_SLIP_COST_N");
+  const int n = env ? std::atoi(env) : 100;
+  slip::Particles3 p;
+  p.spacing = DX, p.smoothing_length = h;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n / 2; ++j)
+      for (int i = 0; i < 2 * n; ++i) {
+        const std::array<double, 3> b{(i + 0.5) * DX, (j + 0.5) * DX, (k + 0.5) * DX};
+        p.x.push_back(b);
+        p.plastic_strain.push_back((b[0] - n * DX) * normal[0] + b[1] * normal[1] + (b[2] - n * DX / 2) * normal[2] < 0);
+        p.displacement.push_back(0);
+      }
+  using clock = std::chrono::steady_clock;
+  auto seconds = [](clock::time_point a) { return std::chrono::duration<double>(clock::now() - a).count(); };
+  auto t = clock::now();
+  const slip::Volume v = slip::interpolate(p);
+  const double grid = seconds(t);
+  t = clock::now();
+  const auto surface = slip::iso_surface(v, v.plastic_strain, 0.5);
+  const auto dead = slip::iso_surface(v, v.displacement, 0.005);
+  const double contour = seconds(t);
+  t = clock::now();
+  const auto plane = slip::crossing_band(v, p, surface, 0.5);
+  const double band = seconds(t);
+  WARN(p.x.size() << " particles, " << omp_get_max_threads() << " threads: grid " << v.n[0] << " × " << v.n[1] << " × "
+                  << v.n[2] << " nodes (" << 3 * 8 * v.colour.size() / 1e6 << " MB) in " << grid << " s; two iso-surfaces ("
+                  << surface->GetNumberOfPolys() << " triangles) in " << contour << " s; crossing band in " << band << " s");
+  REQUIRE(plane);
+  CHECK(plane->angle_to_bed == Approx(dip_to_bed).margin(dip_tolerance));
 }
