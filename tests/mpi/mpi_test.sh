@@ -52,7 +52,7 @@ same_as_serial() {
     frames=$((frames + 1))
   done
   [ "$(ls "$r/frames" | grep -c 'vtu$')" = "$frames" ] || fail "$run: frame count"
-  # The slip surfaces (2D), extracted from the frames after the run: the same bytes.
+  # The slip surfaces (2D lines, 3D surfaces), extracted from the frames after the run: the same bytes.
   if [ -d "$s/slip" ]; then
     for f in "$s/slip"/*; do
       cmp -s "$f" "$r/slip/$(basename "$f")" || fail "$run: slip/$(basename "$f") differs from the serial run"
