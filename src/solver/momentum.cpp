@@ -97,8 +97,8 @@ void Solver<Dim>::momentum() {
       const L eta_ab = eta_a + (wall ? pairs::gather<L>(b, [&](auto) { return eta_a; })
                                      : pairs::gather<L>(b, [&](auto j) { return p_.eta[j]; }));
       const L rho_b = pairs::gather<L>(b, [&](auto j) { return p_.rho[j]; });
-      L ux_resolved = L(0.0);  // (the artificial viscosity's sum runs one pair at a time: L is double there)
-      if constexpr (Artificial)
+      L ux_resolved = L(0.0);  // (the reconstruction's pairs run one at a time: L is double there)
+      if constexpr (Artificial && std::is_same_v<L, double>)
         if (dissipation.reconstruct) {
           const M& grad_a = p_.velocity_gradient[a];  // a wall's dummy carries a's own gradient
           ux_resolved = pairs::resolved_ux<Dim>(nb.x_ab, grad_a, wall ? grad_a : p_.velocity_gradient[b[0]]);
@@ -114,7 +114,7 @@ void Solver<Dim>::momentum() {
     };
     auto q = nbr_.begin(a);
     const auto wall = nbr_.wall_begin(a);
-    if constexpr (!Artificial) {
+    if (!Artificial || !dissipation.reconstruct) {
       // Material neighbours two at a time (lanes), the lanes' partial sums added at the end.
       using L = Eigen::Array2d;
       std::array<L, Dim> acc2;
@@ -122,7 +122,7 @@ void Solver<Dim>::momentum() {
       for (; q + 1 < wall; q += 2) add_force(acc2, pairs::Index<L>{q, q + 1}, pairs::Index<L>{nbr_.j(q), nbr_.j(q + 1)}, false);
       for (int i = 0; i < Dim; ++i) acc[i] = pairs::lane_sum(acc2[i]);
     }
-    for (; q < wall; ++q) acc += force(q, false);  // the last of an odd count (or all, with the artificial viscosity)
+    for (; q < wall; ++q) acc += force(q, false);  // the last of an odd count (or all, with the reconstruction)
     for (auto q = wall; q < nbr_.end(a); ++q) {
       const auto b = nbr_.j(q);
       V f = force(q, true);

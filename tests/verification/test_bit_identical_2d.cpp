@@ -15,7 +15,10 @@
 // pair formula once for the scalar and the two-lane loops (solver/pair_terms.hpp): the scalar loop's
 // Eigen m_b ((σ_a/ρ_a² + σ_b/ρ_b²) ∇W) folded m_b into the matrix before the product, a rounding the
 // lanes never had; both now round as the lanes did (round-off only; simple shear, which has no
-// momentum sum, keeps its hashes).
+// momentum sum, keeps its hashes). The artificial viscosity's momentum sum then moved to the two
+// lanes too (each pair's force has the scalar loop's bits, test_pair_terms; the lanes' partial sums
+// are added at the row's end, another order of the same terms): the artificial-viscosity variant's
+// two hashes were printed again (round-off only).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -101,7 +104,7 @@ std::vector<Variant> variants_2d() {
                                   {"numerics.diffusion", "none"}}, 600, 0xd29300dfe88942d2ull, 0x4fb8b94097e9dbc2ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"bed.condition", "free-slip"},
                                   {"numerics.diffusion", "artificial_viscosity"}, {"numerics.kernel", "wendland_c2"}},
-       600, 0x9ca6092daf28f3baull, 0x3c3fc65a330b89efull},
+       600, 0xb96014add6d9c69cull, 0xf37b739c5ea212a9ull},
       {"inclined_collapse.toml", {{"numerics.particle_spacing", "0.01"}, {"numerics.density", "continuity"},
                                   {"numerics.velocity_gradient", "standard"}, {"numerics.diffusion", "mc"},
                                   {"numerics.stress_diffusion", "0.1"}, {"material.cohesion", "200"}},
