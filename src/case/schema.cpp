@@ -38,10 +38,10 @@ const std::vector<Spec>& table() {
       {"case", "checkpoint_interval", &Case::checkpoint_interval, 0.1, "s", 0.0, inf, false, false, {},
        "simulated time between checkpoints (for --restart; also written at the end and on SIGINT/SIGTERM; 0: only then)"},
       {"case", "slip_surfaces", &Case::slip_surfaces, true, "", -inf, inf, false, false, {},
-       "extract the slip surfaces at the end of the run (as `gransph slip OUTDIR`: slip/*.vtp, *.csv, <name>_slip.pvd, "
-       "the onset's failure plane in run.json); 2D runs only: set false in 3D"},
+       "extract the slip surfaces at the end of the run (as `gransph slip OUTDIR`: slip/*.vtp (2D: lines, and *.csv; "
+       "3D: iso-surfaces), <name>_slip.pvd, the onset's failure plane in run.json)"},
       {"case", "slip_threshold", &Case::slip_threshold, reference::default_slip_threshold, "", 0.0, inf, true, false, {},
-       "accumulated plastic strain whose iso-line is the slip surface: 25 × the elastic strain at yield (~0.002), above "
+       "accumulated plastic strain whose iso-line (3D: iso-surface) is the slip surface: 25 × the elastic strain at yield (~0.002), above "
        "the diffuse yielding before the band forms (0.02–0.05), the lower end of the band (0.05 to > 1) on the shipped "
        "columns (cases/README.md, Slip surfaces)"},
       // [material]
