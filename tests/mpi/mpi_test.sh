@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # MPI: a small 2D collapse on 2, 3 and 4 ranks (and 2 ranks × 2 threads; in slabs, and on 3 ranks
-# in RCB boxes), and a coarse 3D channel collapse on 2, 3 and 4 (RCB, the 3D default) and 3 (slabs),
+# in RCB boxes), a coarse 3D channel collapse on 2, 3 and 4 (RCB, the 3D default) and 3 (slabs), and
+# a coarse landslide on the real DEM on 2 and 3 (its hazard maps too),
 # give the serial run's results bit for bit: diagnostics.csv and deposit_profile.csv
 # byte for byte, the pvd listing the frames as .pvtu where the serial one lists .vtu, and every
 # frame's merged pieces equal to the serial frame particle by particle (frame_compare); a pvtu series
@@ -82,6 +83,30 @@ done
 mpirun 3 "$gransph" run "$src/cases/channel_collapse_3d.toml" --out "$tmp/slabs3_3d" --threads 1 "${sets3d[@]}" \
   --set parallel.decomposition=slabs
 same_as_serial slabs3_3d serial3d channel_collapse_3d
+
+# A DEM: the real-DEM case, coarse (260 released particles on 29 k dummies, 2 s), on 2 and 3 ranks:
+# its frames, diagnostics.csv, the four hazard maps (byte for byte) and run.json's hazard figures
+# are the serial run's (the maps are reduced over the ranks in integers: io/hazard_maps.hpp).
+dem_case=$src/cases/terrain/jacksboro_landslide.toml
+[ -f "$src/cases/terrain/jacksboro_dem.tif" ] || fail "cases/terrain/jacksboro_dem.tif is missing: scripts/setup.sh makes it"
+dem=(--set numerics.particle_spacing=5 --set case.end_time=2 --set case.output_interval=1 --quiet)
+"$gransph" run "$dem_case" --out "$tmp/serial_dem" --threads 1 "${dem[@]}"
+for n in 2 3; do
+  r=$tmp/ranks${n}_dem
+  mpirun "$n" "$gransph" run "$dem_case" --out "$r" --threads 1 "${dem[@]}"
+  cmp -s "$tmp/serial_dem/diagnostics.csv" "$r/diagnostics.csv" || fail "ranks${n}_dem: diagnostics.csv differs"
+  for m in max_flow_height max_speed deposit_depth arrival_time; do
+    cmp -s "$tmp/serial_dem/maps/$m.tif" "$r/maps/$m.tif" || fail "ranks${n}_dem: maps/$m.tif differs"
+  done
+  python3 -c 'import json, sys; a, b = (json.load(open(f))["hazard_maps"] for f in sys.argv[1:]); sys.exit(a != b)' \
+    "$tmp/serial_dem/run.json" "$r/run.json" || fail "ranks${n}_dem: run.json's hazard_maps differ"
+  frames=0
+  for f in "$tmp/serial_dem"/frames/*.vtu; do
+    "$frame_compare" "$f" "$r/frames/$(basename "$f" .vtu).pvtu" || fail "ranks${n}_dem: $(basename "$f") differs"
+    frames=$((frames + 1))
+  done
+  echo "ok: ranks${n}_dem bit-identical to the serial DEM run ($frames frames, 4 maps)"
+done
 
 # Pieces: one per rank, and the serial run's files stay as they were (one .vtu per frame).
 [ "$(ls "$tmp/ranks3/frames/small_collapse_000002")" = "$(printf 'small_collapse_000002_%s.vtu\n' 0 1 2)" ] ||
