@@ -71,7 +71,7 @@ void sliding_figures(std::vector<Figure>& fig, const Run& r, double a_fit, doubl
                  fmt::format("g(sin θ − cos θ μ), μ = 3α_φ + κ/p = {} < tan δ: the block shears at its base "
                              "in the material; ±10 %", num(*mu_material, 3))});
   fig.push_back({r.id, base, "-", mu_fit, *mu_material, 0.95 * *mu_material, 1.05 * *mu_material,
-                 "3α_φ + κ/p, the material's simple-shear strength; ±5 % (issue 10)"});
+                 "3α_φ + κ/p, the material's simple-shear strength; ±5 %"});
 }
 }  // namespace
 

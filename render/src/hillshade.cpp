@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reference/analytic.hpp"
+
 namespace gransph::render {
 
 namespace {
@@ -20,7 +22,7 @@ double extended(const Raster& dem, int col, int row) {
 }  // namespace
 
 std::vector<double> hillshade(const Raster& dem, double azimuth_deg, double altitude_deg) {
-  const double az = azimuth_deg * M_PI / 180.0, alt = altitude_deg * M_PI / 180.0;
+  const double az = reference::radians(azimuth_deg), alt = reference::radians(altitude_deg);
   const double ex = 1.0 / (8.0 * dem.cell_x()), ny = 1.0 / (8.0 * dem.cell_y());
   std::vector<double> out(dem.z.size(), NAN);
   if (dem.columns < 2 || dem.rows < 2) return out;

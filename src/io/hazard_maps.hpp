@@ -1,5 +1,5 @@
 #pragma once
-// Hazard maps of a run on a DEM (issue 28, part 4), on the DEM window's own grid, written at the end
+// Hazard maps of a run on a DEM, on the DEM window's own grid, written at the end
 // as GeoTIFF through GDAL (georeferenced as the DEM, so that they lie on it in a GIS):
 //   max_flow_height.tif  the largest flow depth over the frames [m];
 //   max_speed.tif        the largest speed of the material over the frames [m/s];
