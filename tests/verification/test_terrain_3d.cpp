@@ -179,22 +179,22 @@ double hillslope(double x) {  // (beyond its top: on up its first segment)
 }
 }  // namespace
 
-// Hidden ([.]: ctest does not run it; run it by name): as measured it FAILS, the DEM's front 5.4 %
-// short of the profile's (advance 1.303 m against 1.377 m by 1.6 s; 2 400 and 120 material
-// particles), and it takes 7.7 min on the shared cores. The strip spreads across from its 8 cm
-// side faces at ~1 m/s (0.8 m across was too narrow: particles left the DEM's side by 0.54 s),
-// which thins its middle; a trough or side walls on the DEM, or a wider release, are what is left.
-TEST_CASE("a DEM of the 2D hillslope extruded across gives the 2D terrain result", "[.][extruded][3d][terrain][surface]") {
+// The strip spreads across from its side faces at ~1 m/s, which thins its middle: 0.2 m wide on a
+// DEM 2 m across its front fell 8.5 % short of the profile's (advance 1.291 m against 1.411 m by 1.6 s;
+// 2 400 material particles), and 0.8 m across was too narrow (particles left the DEM's side by
+// 0.54 s). 0.4 m wide on 2.4 m: 1.379 m against 1.411 m (−2.3 %; 4 800 and 120 material particles),
+// ≈ 20 s on 2 threads.
+TEST_CASE("a DEM of the 2D hillslope extruded across gives the 2D terrain result", "[extruded][3d][terrain][surface]") {
   // cases/terrain/hillslope_landslide.toml at Δx = 1 cm (15 × 8 particles; E = 0.1 MPa for the step:
   // the 2D front stops by 1.5 s, 1.53 m along the bed; run to 1.6 s), without its back wall, which a DEM cannot
-  // have; the same release on a DEM of the profile, extruded 2 m across (map E = the profile's x,
+  // have; the same release on a DEM of the profile, extruded 2.4 m across (map E = the profile's x,
   // its elevation y; its first segment carried 0.3 m on up, so that the surface resampled in the mean
-  // plane's frame covers the release's rear), 0.2 m wide: its middle flows as the plane-strain mass
+  // plane's frame covers the release's rear), 0.4 m wide: its middle flows as the plane-strain mass
   // does, its sides spread.
   // The front's advance in the world's x (horizontal, down the profile) from its place at t = 0.
   const fs::path dir = fs::temp_directory_path() / "gransph_terrain_extruded";
   fs::create_directories(dir);
-  const double c = 0.01, across = 2.0, wide = 0.2, P = 0.05, L = 0.15, H = 0.08, end = 1.6;
+  const double c = 0.01, across = 2.4, wide = 0.4, P = 0.05, L = 0.15, H = 0.08, end = 1.6;
   Raster r;
   r.columns = 250, r.rows = static_cast<int>(std::lround(across / c));
   r.geotransform = {-0.3, c, 0.0, across, 0.0, -c};
