@@ -108,51 +108,29 @@ HazardMaps::Travel HazardMaps::sample(const Particles<3>& p, double time, double
   return t;
 }
 
-namespace {
-// The state's scalars and grids in one order, for state() and restore().
-template <class Maps, class F>
-void each_part(Maps& m, F&& f) {
-  f(&m.released_volume, 1), f(&m.crown_elevation, 1), f(m.crown.data(), 2), f(&m.travel.horizontal, 1);
-  f(&m.travel.angle, 1), f(&m.samples, 1);
-  for (auto* grid : {&m.max_height, &m.max_speed, &m.arrival, &m.last_depth}) f(grid->data(), grid->size());
+template <class Self, class F>
+void HazardMaps::each_part(Self& m, F&& f) {
+  f(&m.released_volume_, 1), f(&m.crown_elevation_, 1), f(m.crown_.data(), 2), f(&m.travel_.horizontal, 1);
+  f(&m.travel_.angle, 1), f(&m.samples_, 1);
+  for (auto* grid : {&m.max_height_, &m.max_speed_, &m.arrival_, &m.last_depth_}) f(grid->data(), grid->size());
 }
-}  // namespace
 
 std::string HazardMaps::state() const {
   std::string out;
-  const double samples = samples_;
-  const struct {
-    const double& released_volume;
-    const double& crown_elevation;
-    const Eigen::Vector2d& crown;
-    const Travel& travel;
-    const double& samples;
-    const std::vector<double>&max_height, &max_speed, &arrival, &last_depth;
-  } m{released_volume_, crown_elevation_, crown_, travel_, samples, max_height_, max_speed_, arrival_, last_depth_};
-  each_part(m, [&](const double* v, std::size_t n) { out.append(reinterpret_cast<const char*>(v), n * sizeof(double)); });
+  each_part(*this, [&](const double* v, std::size_t n) { out.append(reinterpret_cast<const char*>(v), n * sizeof(double)); });
   return out;
 }
 
 void HazardMaps::restore(const std::string& bytes) {
-  const std::size_t cells = max_height_.size();
-  last_depth_.assign(cells, 0.0);
-  if (bytes.size() != (7 + 4 * cells) * sizeof(double))
-    throw std::runtime_error("the checkpoint's hazard maps are not of this DEM window's grid");
-  double samples = 0;
-  struct {
-    double& released_volume;
-    double& crown_elevation;
-    Eigen::Vector2d& crown;
-    Travel& travel;
-    double& samples;
-    std::vector<double>&max_height, &max_speed, &arrival, &last_depth;
-  } m{released_volume_, crown_elevation_, crown_, travel_, samples, max_height_, max_speed_, arrival_, last_depth_};
+  last_depth_.assign(max_height_.size(), 0.0);
+  std::size_t size = 0;
+  each_part(*this, [&](double*, std::size_t n) { size += n * sizeof(double); });
+  if (bytes.size() != size) throw std::runtime_error("the checkpoint's hazard maps are not of this DEM window's grid");
   std::size_t at = 0;
-  each_part(m, [&](double* v, std::size_t n) {
+  each_part(*this, [&](double* v, std::size_t n) {
     std::memcpy(v, bytes.data() + at, n * sizeof(double));
     at += n * sizeof(double);
   });
-  samples_ = static_cast<int>(samples);
 }
 
 std::map<std::string, double> HazardMaps::summary() const {

@@ -65,7 +65,10 @@ class HazardMaps {
   Eigen::Vector2d crown_ = Eigen::Vector2d::Zero();  // in the local world's (x, z)
   std::vector<double> max_height_, max_speed_, arrival_, last_depth_;
   Travel travel_;
-  int samples_ = 0;
+  double samples_ = 0;  // frames sampled (a double: one of the state's parts)
+  // The state's parts in one order (state(), restore()): the scalars, then the four grids.
+  template <class Self, class F>
+  static void each_part(Self& self, F&& f);
 };
 
 }  // namespace gransph
