@@ -118,4 +118,13 @@ Options options_for(const std::filesystem::path& dir, int w, int h) {
   return o;
 }
 
+std::string error_of(const Options& o) {
+  try {
+    run(o);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
 }  // namespace gransph::render::testing

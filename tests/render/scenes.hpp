@@ -39,6 +39,8 @@ inline std::array<double, 3> box3d_at(int i, int j, int k) {
 
 // Render options for the run in `dir` at w x h pixels, quiet.
 Options options_for(const std::filesystem::path& dir, int w, int h);
+// What render::run(o) throws (its one line), or "(no error)".
+std::string error_of(const Options& o);
 
 // A fresh, empty folder under the system temp folder; removed by the destructor unless
 // GRANSPH_RENDER_TEST_KEEP is set (then its path is printed).

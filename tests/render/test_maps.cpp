@@ -72,15 +72,6 @@ bool near_colour(vtkImageData* image, const View2D& v, double e, double n, const
   return false;
 }
 
-std::string error_of(const Options& o) {
-  try {
-    run(o);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 }  // namespace
 
 TEST_CASE("a hazard map is drawn over the DEM's hillshade with the release, a scale bar and a north arrow",

@@ -52,15 +52,6 @@ long pixels_near(vtkImageData* image, const std::array<double, 4>& area, const s
   return n;
 }
 
-std::string error_of(const Options& o) {
-  try {
-    run(o);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
 Options parse(std::vector<std::string> args) {
   CLI::App app;
   Options o;
