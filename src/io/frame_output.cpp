@@ -33,8 +33,7 @@ FrameOutput<Dim>::FrameOutput(const Case& c, const fs::path& dir, const Particle
                               const Material& material)
     : FrameOutput(c, dir, W, material) {
   initial_front_ = front_position(initial, *bed_, dx_, gap_, front_geometry_);
-  if constexpr (Dim == 3)
-    if (const Surface* s = bed_->surface()) hazard_ = std::make_unique<HazardMaps>(*s, dx_, initial, c.release_volume);
+  start_hazard_maps(c, initial, {});
 }
 
 template <int Dim>
@@ -75,11 +74,7 @@ void FrameOutput<Dim>::continue_from(const Checkpoint<Dim>& ck) {
   frames_ = ck.frames;
   if (!hazard_) return;
   if (ck.hazard_maps.empty()) throw Error("the checkpoint holds no hazard maps, and this case is on a DEM");
-  try {
-    hazard_->restore(ck.hazard_maps);
-  } catch (const std::runtime_error& e) {
-    throw Error(e.what());
-  }
+  hazard_->restore(ck.hazard_maps);
 }
 
 template <int Dim>

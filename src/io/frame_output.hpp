@@ -35,8 +35,9 @@ class FrameOutput {
   // every rank's runs (bulk_runs, bulk_of below) before the first frame.
   FrameOutput(const Case& c, const std::filesystem::path& dir, const Kernel& W, const Material& material);
   void set_initial_front(const BulkExtent& bulk) { initial_front_ = bulk.end + 0.5 * dx_; }
-  // On several ranks, on a DEM: the hazard maps from every rank's share of the initial particles,
-  // and each frame's sample of them (every rank calls both, with the reductions over the ranks).
+  // On a DEM: the hazard maps from the initial particles (on several ranks every rank's share, with
+  // the reductions over the ranks; the serial constructor calls it with all of them), and each
+  // frame's sample of them on several ranks (every rank calls both).
   void start_hazard_maps(const Case& c, const Particles<Dim>& owned, const ProfileReduce& reduce);
   // (the travel from the release's crown on a DEM; nothing otherwise)
   std::optional<HazardMaps::Travel> sample_hazard_maps(const Particles<Dim>& owned, double time, const BulkExtent& bulk,

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <stdexcept>
 #include <tuple>
 #include <utility>
 
+#include "core/error.hpp"
 #include "reference/analytic.hpp"
 
 namespace gransph {
@@ -125,7 +125,7 @@ void HazardMaps::restore(const std::string& bytes) {
   last_depth_.assign(max_height_.size(), 0.0);
   std::size_t size = 0;
   each_part(*this, [&](double*, std::size_t n) { size += n * sizeof(double); });
-  if (bytes.size() != size) throw std::runtime_error("the checkpoint's hazard maps are not of this DEM window's grid");
+  if (bytes.size() != size) throw Error("the checkpoint's hazard maps are not of this DEM window's grid");
   std::size_t at = 0;
   each_part(*this, [&](double* v, std::size_t n) {
     std::memcpy(v, bytes.data() + at, n * sizeof(double));

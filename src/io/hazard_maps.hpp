@@ -51,7 +51,7 @@ class HazardMaps {
   std::map<std::string, double> summary() const;
 
   // What the maps hold so far, as bytes for a checkpoint, and taken back from them on a restart
-  // (throws std::runtime_error for bytes of another grid).
+  // (throws Error for bytes of another grid).
   std::string state() const;
   void restore(const std::string& bytes);
 
